@@ -1,0 +1,27 @@
+# tangle: reproduce "Entanglement in living systems" as one workflow.
+# Targets: one rule per paper figure (fig2, fig3, fig4, ...), `accuracy`, `paper`, and `all` (default).
+# Rules live in workflow/rules/*.smk; each calls the library in src/tangle through a thin script.
+from snakemake.utils import min_version
+
+min_version("9.27")
+
+
+configfile: "config/config.yaml"
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+# area rules (each adds its figure targets, paper rows and accuracy tables to the registries)
+include: "workflow/rules/paper.smk"
+include: "workflow/rules/accuracy.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        expand("results/figures/{figure}.{ext}", figure=FIGURES, ext=("png", "pdf")),
+        ACCURACY_OUTPUTS,
+        PAPER_OUTPUTS,
+    localrule: True

@@ -1,0 +1,1 @@
+"""One module per figure. Figure code reads tables only; it never computes results."""

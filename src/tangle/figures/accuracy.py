@@ -1,0 +1,51 @@
+"""The accuracy-vs-cost figure: one panel per accuracy study, error against cost for every knob."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from tangle.accuracy import check_table
+from tangle.figures.style import plt, suptitle
+
+
+def draw(tables: list[pd.DataFrame]):
+    """Draw every panel of every table; the default setting of each knob is a large star."""
+    for t in tables:
+        check_table(t)
+    table = pd.concat(tables, ignore_index=True)
+    panels = list(dict.fromkeys(table["panel"]))
+    ncols = min(3, len(panels))
+    nrows = math.ceil(len(panels) / ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(4.6 * ncols, 3.8 * nrows), squeeze=False)
+    for ax, panel in zip(axes.flat, panels, strict=False):
+        group = table[table["panel"] == panel]
+        for i, (knob, curve) in enumerate(group.groupby("knob", sort=False)):
+            curve = curve.sort_values("cost")
+            color = f"C{i}"
+            ok = curve[np.isfinite(curve["error"]) & (curve["error"] > 0)]
+            ax.plot(ok["cost"], ok["error"], "o-", color=color, label=knob, ms=4)
+            for r in ok.itertuples():
+                ax.annotate(f"{r.knob_value:g}", (r.cost, r.error), textcoords="offset points",
+                            xytext=(3, 3), fontsize=6, color=color)
+            default = ok[ok["is_default"].astype(bool)]
+            ax.plot(default["cost"], default["error"], "*", color=color, ms=14, mec="k",
+                    label=f"default ({knob})" if len(default) else None)
+            failed = curve[~np.isfinite(curve["error"])]
+            for r in failed.itertuples():
+                ax.axvline(r.cost, color=color, ls=":", lw=0.8)
+        ax.set_xscale("log")
+        if (group["error"] > 0).any():
+            ax.set_yscale("log")
+        ax.set_xlabel(group["cost_label"].iloc[0])
+        ax.set_ylabel(group["error_label"].iloc[0])
+        ax.set_title(panel)
+        ax.legend(loc="best")
+        ax.grid(True, which="major", alpha=0.3)
+    for ax in list(axes.flat)[len(panels):]:
+        ax.set_visible(False)
+    suptitle(fig, "tangle: what accuracy costs (numbers beside points: knob values; dotted: failed)")
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,212 @@
+"""numba kernels of the radial mean-field model (equation 1) on a finite-volume grid in r.
+
+Arrays are flat float64: ``rho`` has shape (n_fields, n_cells) and holds cell averages of the
+evolving fields; ``static`` (n_cells) is the sum of immobile fields (barriers) that enter every sum
+but do not evolve. ``w_lo[j]`` and ``w_hi[j]`` are A(r_{j-1/2}) / (h V_j) and A(r_{j+1/2}) / (h V_j),
+the spherical finite-volume Laplacian weights (A = r^2 face area, V_j = cell volume / 4 pi), with
+``w_lo[0] = 0`` (regularity at r = 0) and ``w_hi[-1] = 0`` (no flux at the outer radius).
+
+One time step is Strang splitting: an exact logistic half step, one backward-Euler step of
+D_j (Lap rho)_j with D frozen at the half-step state (an M-matrix solve, so densities stay
+non-negative and every new value is a weighted mean of old ones), another exact logistic half step.
+A step whose diffusion part would lift a sum above phi_max is rejected and retried with half the step.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+STATUS_OK = 0
+STATUS_STEP_UNDERFLOW = 1
+BOUND_RTOL = 1e-12
+
+
+@njit(cache=True)
+def logistic_step(rho, static, k, phi_s, dt):
+    """Exact solution over ``dt`` of d rho_i/dt = K rho_i (1 - (sum_j rho_j + static)/phi_s), in place.
+
+    All evolving fields share the per-capita rate, so their sum S obeys a logistic equation with
+    rate a = K (1 - static/phi_s) and each field keeps its share of S.
+    """
+    n_fields, n_cells = rho.shape
+    for j in range(n_cells):
+        s = 0.0
+        for i in range(n_fields):
+            s += rho[i, j]
+        if s <= 0.0:
+            continue
+        a = k * (1.0 - static[j] / phi_s)
+        x = a * dt
+        growth = np.exp(x)
+        # (e^{a dt} - 1)/a, continuous at a = 0
+        g = dt if x == 0.0 else np.expm1(x) / a
+        s_new = s * growth / (1.0 + s * (k / phi_s) * g)
+        f = s_new / s
+        for i in range(n_fields):
+            rho[i, j] *= f
+
+
+@njit(cache=True)
+def diffusion_step(rho, static, d0, phi_max, dt, w_lo, w_hi, c_prime, d_prime):
+    """One backward-Euler step of d rho_i/dt = D_j (Lap rho_i)_j with D_j = D0 (1 - S_j/phi_max)
+    frozen at the current state, in place (Thomas algorithm; ``c_prime``, ``d_prime`` are work)."""
+    n_fields, n_cells = rho.shape
+    # diffusivity from the current total, one factorisation shared by all fields
+    for j in range(n_cells):
+        s = static[j]
+        for i in range(n_fields):
+            s += rho[i, j]
+        d = d0 * (1.0 - s / phi_max)
+        if d < 0.0:
+            d = 0.0
+        lo = -dt * d * w_lo[j]
+        hi = -dt * d * w_hi[j]
+        diag = 1.0 - lo - hi
+        if j == 0:
+            denom = diag
+        else:
+            denom = diag - lo * c_prime[j - 1]
+        c_prime[j] = hi / denom
+        # store lo/denom and 1/denom for the right-hand sides
+        d_prime[0, j] = lo
+        d_prime[1, j] = 1.0 / denom
+    for i in range(n_fields):
+        prev = 0.0
+        for j in range(n_cells):
+            prev = (rho[i, j] - d_prime[0, j] * prev) * d_prime[1, j]
+            rho[i, j] = prev
+        for j in range(n_cells - 2, -1, -1):
+            rho[i, j] -= c_prime[j] * rho[i, j + 1]
+
+
+@njit(cache=True)
+def _bound_broken(rho, static, phi_max):
+    n_fields, n_cells = rho.shape
+    limit = phi_max * (1.0 + BOUND_RTOL)
+    for j in range(n_cells):
+        s = static[j]
+        for i in range(n_fields):
+            s += rho[i, j]
+        if s > limit:
+            return True
+    return False
+
+
+@njit(cache=True)
+def _clip_to_bound(rho, static, phi_max):
+    """Scale the evolving fields of cells whose sum exceeds phi_max by round-off (< BOUND_RTOL)."""
+    n_fields, n_cells = rho.shape
+    for j in range(n_cells):
+        s = 0.0
+        for i in range(n_fields):
+            s += rho[i, j]
+        room = phi_max - static[j]
+        if s > room and s > 0.0:
+            f = max(room, 0.0) / s
+            for i in range(n_fields):
+                rho[i, j] *= f
+
+
+@njit(cache=True)
+def _probe_value(rho, field, cell_a, cell_b, weight_b):
+    return (1.0 - weight_b) * rho[field, cell_a] + weight_b * rho[field, cell_b]
+
+
+@njit(cache=True)
+def integrate(rho, static, k, d0, phi_s, phi_max, dt_nominal, dt_min, t_end, w_lo, w_hi,
+              snap_times, snaps, probe, threshold, stop_at_crossing):
+    """Integrate from t = 0 to ``t_end`` in place; returns (t_cross, t_reached, n_steps, n_rejected,
+    status).
+
+    ``snap_times`` (sorted, <= t_end) are hit exactly and the state is copied into ``snaps``
+    (n_snaps, n_fields, n_cells). ``probe`` = (field, cell_a, cell_b, weight_b) as float64 defines
+    the probe value (1 - w) rho[field, a] + w rho[field, b]; ``t_cross`` is the first time it reaches
+    ``threshold`` (linear interpolation within the step; -1 if never). With ``stop_at_crossing`` the
+    run ends at the crossing. ``status`` is STATUS_STEP_UNDERFLOW when a step below ``dt_min`` would
+    still break the phi_max bound.
+    """
+    n_fields, n_cells = rho.shape
+    c_prime = np.empty(n_cells)
+    d_prime = np.empty((2, n_cells))
+    backup = np.empty_like(rho)
+    field = int(probe[0])
+    cell_a = int(probe[1])
+    cell_b = int(probe[2])
+    weight_b = probe[3]
+    t = 0.0
+    dt = dt_nominal
+    n_steps = 0
+    n_rejected = 0
+    t_cross = -1.0
+    i_snap = 0
+    n_snaps = snap_times.shape[0]
+    while i_snap < n_snaps and snap_times[i_snap] <= 0.0:
+        snaps[i_snap] = rho
+        i_snap += 1
+    p_old = _probe_value(rho, field, cell_a, cell_b, weight_b)
+    if p_old >= threshold:
+        t_cross = 0.0
+        if stop_at_crossing:
+            return t_cross, t, n_steps, n_rejected, STATUS_OK
+    while t < t_end:
+        h = dt
+        t_target = t + h
+        if t_end - t <= h:
+            h = t_end - t
+            t_target = t_end
+        if i_snap < n_snaps and snap_times[i_snap] - t <= h:
+            h = snap_times[i_snap] - t
+            t_target = snap_times[i_snap]
+        backup[:, :] = rho
+        logistic_step(rho, static, k, phi_s, 0.5 * h)
+        diffusion_step(rho, static, d0, phi_max, h, w_lo, w_hi, c_prime, d_prime)
+        if _bound_broken(rho, static, phi_max):
+            rho[:, :] = backup
+            n_rejected += 1
+            dt = 0.5 * h
+            if dt < dt_min:
+                return t_cross, t, n_steps, n_rejected, STATUS_STEP_UNDERFLOW
+            continue
+        logistic_step(rho, static, k, phi_s, 0.5 * h)
+        _clip_to_bound(rho, static, phi_max)
+        t_new = t_target
+        n_steps += 1
+        # recover towards the nominal step after a rejection
+        if dt < dt_nominal:
+            dt = min(dt_nominal, 2.0 * dt)
+        p_new = _probe_value(rho, field, cell_a, cell_b, weight_b)
+        if t_cross < 0.0 and p_new >= threshold:
+            t_cross = t + h * (threshold - p_old) / (p_new - p_old)
+            if stop_at_crossing:
+                return t_cross, t_new, n_steps, n_rejected, STATUS_OK
+        p_old = p_new
+        t = t_new
+        while i_snap < n_snaps and snap_times[i_snap] <= t:
+            snaps[i_snap] = rho
+            i_snap += 1
+    return t_cross, t, n_steps, n_rejected, STATUS_OK
+
+
+@njit(cache=True, parallel=True)
+def integrate_many(rho0, statics, k, d0, phi_s, phi_max, dt_nominal, dt_min, t_end, w_lo, w_hi,
+                   probes, thresholds, out):
+    """Run independent single-field cases in parallel, stopping each at its probe crossing.
+
+    ``rho0`` (n_cases, n_cells) initial densities, ``statics`` (n_cases, n_cells) barriers,
+    ``probes`` (n_cases, 4), ``thresholds`` (n_cases). ``out`` (n_cases, 6) receives t_cross,
+    t_reached, n_steps, n_rejected, status and the probe value at the end.
+    """
+    n_cases, n_cells = rho0.shape
+    no_snaps = np.empty(0)
+    for c in prange(n_cases):
+        rho = np.empty((1, n_cells))
+        rho[0, :] = rho0[c]
+        snaps = np.empty((0, 1, n_cells))
+        t_cross, t_reached, n_steps, n_rejected, status = integrate(
+            rho, statics[c], k, d0, phi_s, phi_max, dt_nominal, dt_min, t_end, w_lo, w_hi,
+            no_snaps, snaps, probes[c], thresholds[c], True)
+        out[c, 0] = t_cross
+        out[c, 1] = t_reached
+        out[c, 2] = n_steps
+        out[c, 3] = n_rejected
+        out[c, 4] = status
+        out[c, 5] = _probe_value(rho, 0, int(probes[c, 1]), int(probes[c, 2]), probes[c, 3])

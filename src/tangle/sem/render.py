@@ -1,0 +1,113 @@
+"""Serial block-face SEM rendering of grown cells: bright walls on dark resin, grey cell interiors,
+fused septa at intact bonds, resin gaps at fractures, bright bud-scar rings, then blur, slice-to-slice
+intensity drift and noise. Also the ground-truth label volume (cell index + 1, 0 = resin)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from tangle.sem._kernels import rasterise_nearest_two, scar_ring_mask
+from tangle.sem.cluster import Cells
+
+
+@dataclass(frozen=True)
+class RenderParams:
+    """Contrast and optics of the synthetic stack (intensities in [0, 1], lengths in um)."""
+
+    resin: float = 0.12
+    cytoplasm: float = 0.45
+    wall: float = 0.95
+    scar: float = 1.0
+    wall_um: float = 0.25
+    scar_ring_radius_um: float = 1.1
+    scar_tube_um: float = 0.2
+    fracture_gap_min_um: float = 0.15
+    fracture_gap_max_um: float = 0.6
+    contact_gap_um: float = 0.0
+    blur_um: float = 0.15
+    noise_sd: float = 0.05
+    drift_sd: float = 0.03
+
+    def __post_init__(self):
+        for name in ("resin", "cytoplasm", "wall", "scar"):
+            if not 0.0 <= getattr(self, name) <= 1.0:
+                raise ValueError(f"{name}={getattr(self, name)} must be an intensity in [0, 1]")
+        if not self.resin < self.cytoplasm < self.wall:
+            raise ValueError("intensities must order resin < cytoplasm < wall")
+        for name in ("wall_um", "scar_ring_radius_um", "scar_tube_um"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name}={getattr(self, name)} must be > 0 um")
+        if not 0.0 <= self.fracture_gap_min_um <= self.fracture_gap_max_um < 3.0:
+            raise ValueError("need 0 <= fracture_gap_min_um <= fracture_gap_max_um < 3 um, got "
+                             f"{self.fracture_gap_min_um}, {self.fracture_gap_max_um}")
+        for name in ("contact_gap_um", "blur_um", "noise_sd", "drift_sd"):
+            if not getattr(self, name) >= 0:
+                raise ValueError(f"{name}={getattr(self, name)} must be >= 0")
+
+
+def draw_gaps(cells: Cells, params: RenderParams, rng: np.random.Generator) -> np.ndarray:
+    """Resin gap (um) between every cell and its mother: drawn for broken bonds, 0 for intact."""
+    gap = rng.uniform(params.fracture_gap_min_um, params.fracture_gap_max_um, cells.n)
+    return np.where(cells.broken, gap, 0.0)
+
+
+def render(
+    cells: Cells,
+    gap_um: np.ndarray,
+    origin_um: np.ndarray,
+    voxel_um: np.ndarray,
+    shape: tuple[int, int, int],
+    params: RenderParams,
+    rng: np.random.Generator,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Render the grid (origin = centre of voxel 0, um; voxel size um; all z, y, x).
+
+    Returns ``(image, labels)``: uint8 SEM intensities and int32 ground-truth labels.
+    """
+    origin_um = np.asarray(origin_um, dtype=np.float64)
+    voxel_um = np.asarray(voxel_um, dtype=np.float64)
+    band = params.wall_um + max(params.fracture_gap_max_um, params.contact_gap_um) + 2 * voxel_um.max()
+    lab1, d1, lab2, d2 = rasterise_nearest_two(cells.centre, cells.axis, cells.half_length,
+                                               cells.half_width, origin_um, voxel_um,
+                                               np.asarray(shape, dtype=np.int64), band)
+    i = lab1.astype(np.int64) - 1
+    j = lab2.astype(np.int64) - 1
+    pair = (lab1 > 0) & (lab2 > 0)
+    i_s = np.where(pair, i, 0)
+    j_s = np.where(pair, j, 0)
+    mother = cells.mother
+    i_child = pair & (mother[i_s] == j_s)
+    j_child = pair & (mother[j_s] == i_s)
+    half_gap = np.where(pair, 0.5 * params.contact_gap_um, 0.0)
+    half_gap = np.where(i_child, 0.5 * gap_um[i_s], half_gap)
+    half_gap = np.where(j_child, 0.5 * gap_um[j_s], half_gap)
+    depth = -d1.astype(np.float64)
+    depth = np.where(pair, np.minimum(depth, 0.5 * (d2 - d1) - half_gap), depth)
+    inside = (lab1 > 0) & (depth > 0)
+    labels = np.where(inside, lab1, 0).astype(np.int32)
+    del lab2, d2, i, j, i_s, j_s, pair, i_child, j_child, half_gap
+    image = np.full(labels.shape, params.resin, dtype=np.float32)
+    image[inside] = params.cytoplasm
+    image[inside & (depth < params.wall_um)] = params.wall
+    has_mother = cells.mother >= 0
+    if np.any(has_mother):
+        rings = scar_ring_mask(cells.site[has_mother], cells.axis[has_mother],
+                               np.full(int(has_mother.sum()), params.scar_ring_radius_um),
+                               params.scar_tube_um, origin_um, voxel_um,
+                               np.asarray(shape, dtype=np.int64))
+        image[rings & inside] = params.scar
+    del depth, inside
+    if params.blur_um > 0:
+        image = ndimage.gaussian_filter(image, sigma=params.blur_um / voxel_um, mode="nearest")
+    if params.drift_sd > 0:
+        steps = rng.standard_normal(shape[0]) * params.drift_sd / math.sqrt(max(shape[0], 1) / 8)
+        gain = np.exp(np.cumsum(steps) - np.mean(np.cumsum(steps)))
+        image *= gain[:, None, None].astype(np.float32)
+    if params.noise_sd > 0:
+        image += params.noise_sd * rng.standard_normal(image.shape, dtype=np.float32)
+    image = np.clip(np.rint(image * 230.0 + 10.0), 0, 255).astype(np.uint8)
+    return image, labels

@@ -1,0 +1,1 @@
+"""Branched-tree growth ensembles."""

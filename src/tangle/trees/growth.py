@@ -1,0 +1,218 @@
+"""Hyphal-tip growth of one branched tree, optionally deflected by an obstacle (another tree).
+
+Units: simulation units, one growth step = 1 unit. A tree's shape is a tube of diameter
+``diameter_units`` along its centreline (the deposited tip positions); its points are the disks of
+evenly spread points the Methods deposit at every step, orthogonal to the tip direction.
+
+Calibration (``tests/trees/test_growth.py::test_calibration_tree_diameter``): with
+``diameter_units = 2.75`` (so Lambda * d = 11 steps at Lambda = 4) the tree diameter, defined as the
+largest distance between two disk points, of trees with Lambda = 4, theta = 45 degrees and B = 4
+branching events is 107.7 +- 0.3 units (mean +- SD), the paper's 107.9 +- 0.3. (2 r_max, with r_max
+the Methods' ``max |r - r_bar|``, gives 108.2 +- 0.1.)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from tangle.trees import _kernels
+
+RULES = {"deflect90": _kernels.RULE_DEFLECT90, "die": _kernels.RULE_DIE,
+         "deflect45": _kernels.RULE_DEFLECT45}
+
+
+@dataclass(frozen=True)
+class GrowthParams:
+    """Geometry and collision rule of a growing tree.
+
+    ``branch_length_diameters`` is Lambda (segment length between splits in branch diameters);
+    ``branching_angle_deg`` is theta, the angle between the two daughter tips (each daughter leaves at
+    theta / 2 from the parent axis; the Methods' [30, 180] degree range); ``n_branchings`` is B.
+    ``retreat_units`` is how far a rejected tip moves back from its rejected proposal (Methods: 0.5).
+    ``max_tips`` caps the live tips (0: no cap), pruning random tips after a split.
+    """
+
+    branch_length_diameters: float = 4.0
+    branching_angle_deg: float = 45.0
+    n_branchings: int = 4
+    diameter_units: float = 2.75
+    disk_points: int = 12
+    retreat_units: float = 0.5
+    rule: str = "deflect90"
+    max_tips: int = 0
+
+    def __post_init__(self):
+        _check_range("branch_length_diameters", self.branch_length_diameters, 0.25, 100.0)
+        _check_range("branching_angle_deg", self.branching_angle_deg, 0.0, 180.0)
+        _check_int("n_branchings", self.n_branchings, 0, 16)
+        _check_range("diameter_units", self.diameter_units, 0.1, 100.0)
+        _check_int("disk_points", self.disk_points, 1, 1000)
+        _check_range("retreat_units", self.retreat_units, 0.0, 1.0)
+        if self.rule not in RULES:
+            raise ValueError(f"rule={self.rule!r}; allowed: {sorted(RULES)}")
+        _check_int("max_tips", self.max_tips, 0, 10**7)
+        if self.segment_steps < 1:
+            raise ValueError(
+                f"branch_length_diameters * diameter_units = "
+                f"{self.branch_length_diameters * self.diameter_units} rounds to 0 steps; need >= 1")
+
+    @property
+    def segment_steps(self) -> int:
+        """Steps (units) between splits: round(Lambda * d)."""
+        return int(round(self.branch_length_diameters * self.diameter_units))
+
+    @property
+    def contact_units(self) -> float:
+        """Centre distance at which a tip's disk touches another tree's tube: one diameter."""
+        return self.diameter_units
+
+    @property
+    def threshold_volume(self) -> float:
+        """The entanglement threshold pi d^3 (units^3)."""
+        return math.pi * self.diameter_units**3
+
+
+@dataclass(frozen=True)
+class Tree:
+    """A grown tree: centreline points (n, 3) with tip directions and generations, in units."""
+
+    centreline: np.ndarray
+    directions: np.ndarray
+    generation: np.ndarray
+    params: GrowthParams
+    n_rejected: int
+    n_died: int
+
+    def points(self) -> np.ndarray:
+        """The deposited disk points (n * disk_points, 3): a sunflower disk of diameter d per step."""
+        return disk_points(self.centreline, self.directions, self.params.diameter_units,
+                           self.params.disk_points)
+
+    def centre_of_mass(self) -> np.ndarray:
+        """Centroid of the tube (units): the centreline mean, as every step deposits equal volume."""
+        return self.centreline.mean(axis=0)
+
+    def r_max(self) -> float:
+        """The Methods' farthest reach max |r - r_bar| over the disk points (units)."""
+        p = self.points()
+        return float(np.sqrt(((p - self.centre_of_mass()) ** 2).sum(axis=1).max()))
+
+    def translated(self, shift_units) -> Tree:
+        """The same tree moved rigidly by ``shift_units`` (3,)."""
+        shift = np.asarray(shift_units, dtype=np.float64).reshape(3)
+        return Tree(self.centreline + shift, self.directions, self.generation, self.params,
+                    self.n_rejected, self.n_died)
+
+
+class PointObstacle:
+    """A static set of points hashed for 'is anything closer than r' queries (tree-specific)."""
+
+    def __init__(self, points, cell_units: float):
+        pts = np.ascontiguousarray(points, dtype=np.float64)
+        if pts.ndim != 2 or pts.shape[1] != 3:
+            raise ValueError(f"points must have shape (n, 3), got {pts.shape}")
+        if not np.isfinite(pts).all():
+            raise ValueError("points contain non-finite values")
+        if not cell_units > 0:
+            raise ValueError(f"cell_units={cell_units}; must be > 0")
+        self.points = pts
+        self.cell_units = float(cell_units)
+        if len(pts):
+            self.origin, self.dims, self.cell_start, self.order = _kernels.build_point_hash(
+                pts, self.cell_units)
+        else:
+            self.origin = np.zeros(3)
+            self.dims = np.ones(3, dtype=np.int64)
+            self.cell_start = np.zeros(2, dtype=np.int64)
+            self.order = np.zeros(0, dtype=np.int64)
+
+    def hits(self, xyz, contact_units: float) -> bool:
+        """True when some point lies closer than ``contact_units`` to ``xyz``."""
+        if not 0 < contact_units <= self.cell_units:
+            raise ValueError(f"contact_units={contact_units}; must be in (0, {self.cell_units}]")
+        p = np.asarray(xyz, dtype=np.float64).reshape(3)
+        return bool(_kernels.point_hits(p[0], p[1], p[2], self.points, self.origin, self.dims,
+                                        self.cell_start, self.order, self.cell_units,
+                                        contact_units))
+
+    @classmethod
+    def empty(cls) -> PointObstacle:
+        return cls(np.zeros((0, 3)), 1.0)
+
+
+def grow_tree(params: GrowthParams, seed_xyz, rng_seed: int,
+              obstacle: PointObstacle | None = None) -> Tree:
+    """Grow one tree from ``seed_xyz`` (units); tips deflect off ``obstacle`` by ``params.rule``.
+
+    ``rng_seed`` is a uint63 from :func:`tangle.rng.kernel_seed`.
+    """
+    if not isinstance(params, GrowthParams):
+        raise TypeError(f"params must be GrowthParams, got {type(params).__name__}")
+    seed = np.asarray(seed_xyz, dtype=np.float64).reshape(3)
+    if not np.isfinite(seed).all():
+        raise ValueError(f"seed_xyz={seed_xyz} must be finite")
+    if not isinstance(rng_seed, (int, np.integer)) or not 0 <= int(rng_seed) < 2**63:
+        raise ValueError(f"rng_seed={rng_seed!r}; must be an int in [0, 2**63)")
+    if obstacle is None:
+        obstacle = PointObstacle.empty()
+    if len(obstacle.points) and obstacle.cell_units < params.contact_units:
+        raise ValueError(f"obstacle cell_units={obstacle.cell_units} < contact distance "
+                         f"{params.contact_units}")
+    pos, dirs, gen, n_rej, n_died = _kernels.grow_kernel(
+        seed, params.segment_steps, math.radians(params.branching_angle_deg) / 2.0,
+        params.n_branchings, params.retreat_units, RULES[params.rule], params.max_tips,
+        obstacle.points, obstacle.origin, obstacle.dims, obstacle.cell_start, obstacle.order,
+        obstacle.cell_units, params.contact_units, np.uint64(int(rng_seed)), _capacity(params))
+    return Tree(pos, dirs, gen, params, int(n_rej), int(n_died))
+
+
+def tree_obstacle(tree: Tree) -> PointObstacle:
+    """The hashed centreline of ``tree``, for deflecting the tips of another tree."""
+    return PointObstacle(tree.centreline, tree.params.contact_units)
+
+
+def _capacity(params: GrowthParams) -> int:
+    """An exact upper bound on the deposits: live tips per generation times segment steps."""
+    total = 0
+    for g in range(params.n_branchings + 1):
+        live = 6 * 2**g
+        if params.max_tips > 0:
+            live = min(live, params.max_tips) if g > 0 else live
+        total += live * params.segment_steps
+    return total
+
+
+def disk_points(centreline, directions, diameter_units: float, n_points: int) -> np.ndarray:
+    """Sunflower (Vogel) disks of ``n_points`` evenly spread points of diameter ``diameter_units``.
+
+    Disk k is centred on ``centreline[k]`` and orthogonal to ``directions[k]``.
+    """
+    c = np.asarray(centreline, dtype=np.float64)
+    u = np.asarray(directions, dtype=np.float64)
+    j = np.arange(n_points)
+    rad = 0.5 * diameter_units * np.sqrt((j + 0.5) / n_points)
+    ang = j * math.pi * (3.0 - math.sqrt(5.0))
+    a = np.where(np.abs(u[:, :1]) < 0.9, np.array([[1.0, 0, 0]]), np.array([[0, 1.0, 0]]))
+    e = a - (a * u).sum(axis=1, keepdims=True) * u
+    e /= np.linalg.norm(e, axis=1, keepdims=True)
+    f = np.cross(u, e)
+    offs = (rad * np.cos(ang))[None, :, None] * e[:, None, :] + \
+        (rad * np.sin(ang))[None, :, None] * f[:, None, :]
+    return (c[:, None, :] + offs).reshape(-1, 3)
+
+
+def _check_range(name, value, lo, hi):
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name}={value!r}; must be a number in [{lo}, {hi}]")
+    if not (lo <= float(value) <= hi):
+        raise ValueError(f"{name}={value}; allowed range [{lo}, {hi}]")
+
+
+def _check_int(name, value, lo, hi):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name}={value!r}; must be an integer in [{lo}, {hi}]")
+    if not (lo <= int(value) <= hi):
+        raise ValueError(f"{name}={value}; allowed range [{lo}, {hi}]")

@@ -1,0 +1,27 @@
+"""Shared fixtures: a quiet matplotlib, strict floating point, and one smoke run of the workflow."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pytest
+from workflow_helpers import copy_workflow, snakemake
+
+matplotlib.use("Agg")
+
+
+@pytest.fixture(autouse=True)
+def _strict_floats():
+    old = np.seterr(all="raise", under="ignore")
+    yield
+    np.seterr(**old)
+
+
+@pytest.fixture(scope="session")
+def smoke_run(tmp_path_factory) -> Path:
+    """The whole workflow run once on the smoke config (toy sizes), through the command line."""
+    workdir = copy_workflow(tmp_path_factory.mktemp("smoke"))
+    snakemake(workdir, "--cores", "2", "--configfile", "config/smoke.yaml", "--show-failed-logs")
+    return workdir

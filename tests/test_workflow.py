@@ -1,0 +1,74 @@
+"""The workflow through its command line: smoke run end to end, config validation, lint."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import pandas as pd
+import pytest
+
+from tangle.paper import REPORTED, VERDICTS
+
+from workflow_helpers import REPO, copy_workflow, snakemake
+
+pytestmark = pytest.mark.workflow
+
+
+def registered_figures(workdir) -> list[str]:
+    """Figure targets the workflow defines, read from a dry run's job list."""
+    proc = snakemake(workdir, "-n", "--cores", "1", "--configfile", "config/smoke.yaml", "all")
+    return sorted(set(re.findall(r"results/figures/(\w+)\.png", proc.stdout + proc.stderr)))
+
+
+def test_smoke_workflow_builds_every_target_with_provenance(smoke_run):
+    figures = registered_figures(copy_workflow(smoke_run.parent / "dry"))
+    assert "fig4" in figures and "accuracy" in figures
+    for name in figures:
+        for ext in ("png", "pdf"):
+            out = smoke_run / "results" / "figures" / f"{name}.{ext}"
+            assert out.stat().st_size > 5000, out
+            prov = json.loads((out.parent / f"{out.name}.provenance.json").read_text())
+            assert prov["tangle_version"] and prov["git_commit"] and prov["seed"] is not None
+    table = pd.read_csv(smoke_run / "results" / "paper_comparison.csv")
+    assert list(table["key"]) == [r.key for r in REPORTED]
+    assert set(table["verdict"]) <= set(VERDICTS)
+    assert (table["verdict"] != "not yet reproduced").sum() >= 5
+    md = (smoke_run / "results" / "paper_comparison.md").read_text()
+    assert "| quantity | paper | tangle |" in md
+
+
+def test_smoke_workflow_rerun_has_nothing_to_do(smoke_run):
+    proc = snakemake(smoke_run, "-n", "--cores", "2", "--configfile", "config/smoke.yaml")
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+def test_every_rule_logs_and_benchmarks(smoke_run):
+    logs = list((smoke_run / "results" / "logs").glob("*.log"))
+    benchmarks = list((smoke_run / "results" / "benchmarks").glob("*.tsv"))
+    assert len(logs) >= 3 and len(benchmarks) == len(logs)
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        (["seed=-3"], "seed: -3 is out of range"),
+        (["sede=3"], "unknown key 'sede' (did you mean 'seed'?)"),
+        (["seed=abc"], "seed: 'abc' has the wrong type"),
+    ],
+)
+def test_bad_config_fails_before_any_job_with_the_key_named(tmp_path, override, message):
+    workdir = copy_workflow(tmp_path)
+    proc = snakemake(workdir, "--cores", "1", "--config", *override, check=False)
+    assert proc.returncode != 0
+    assert message in proc.stdout + proc.stderr
+    assert not (workdir / "results").exists()
+
+
+def test_lint_has_no_lint_but_the_conda_one(tmp_path):
+    proc = snakemake(REPO, "--lint", "--cores", "1", check=False)
+    text = proc.stdout + proc.stderr
+    lints = [line.strip() for line in text.splitlines() if line.startswith("    * ")]
+    others = [t for t in lints if "conda environment or container" not in t]
+    assert "Traceback" not in text
+    assert others == [], text[-4000:]

@@ -1,0 +1,19 @@
+# The paper-vs-tangle comparison: every reported number beside tangle's, with a verdict.
+PAPER_OUTPUTS = ["results/paper_comparison.csv", "results/paper_comparison.md"]
+
+
+rule paper:
+    input:
+        rows=PAPER_ROWS,
+    output:
+        csv=report("results/paper_comparison.csv", category="Paper comparison"),
+        md="results/paper_comparison.md",
+    log:
+        log_path("paper"),
+    benchmark:
+        benchmark_path("paper")
+    localrule: True
+    message:
+        "Comparing the paper's numbers with tangle's"
+    script:
+        "../scripts/paper_comparison.py"

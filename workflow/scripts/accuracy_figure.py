@@ -1,0 +1,10 @@
+"""Draw the accuracy-vs-cost figure from the accuracy tables."""
+
+from tangle import io
+from tangle.figures import accuracy
+from tangle.script import job
+
+with job(snakemake) as ctx:  # noqa: F821 (injected by Snakemake)
+    tables = [io.read_csv(p) for p in snakemake.input.tables]  # noqa: F821
+    fig = accuracy.draw(tables)
+    io.save_figure(fig, snakemake.output, ctx.provenance(), "tangle: accuracy against cost")  # noqa: F821
