@@ -14,6 +14,8 @@ report: "workflow/report/workflow.rst"
 
 include: "workflow/rules/common.smk"
 # area rules (each adds its figure targets, paper rows and accuracy tables to the registries)
+include: "workflow/rules/sem.smk"
+include: "workflow/rules/trees.smk"
 include: "workflow/rules/paper.smk"
 include: "workflow/rules/accuracy.smk"
 

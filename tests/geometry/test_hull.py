@@ -29,7 +29,7 @@ def test_contains_matches_delaunay_reference(seed, scale):
     # only points within rounding of a face may disagree
     near = np.abs(h.excess(q)) < 1e-9 * scale
     assert np.all((got == ref) | near)
-    assert h.volume == pytest.approx(Delaunay(pts).simplices.shape[0] and _del_volume(pts), rel=1e-9)
+    assert h.volume == pytest.approx(_del_volume(pts), rel=1e-9)
 
 
 def _del_volume(pts):

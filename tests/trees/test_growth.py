@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from scipy.spatial import ConvexHull
 from scipy.spatial.distance import pdist
 
 from tangle.rng import kernel_seed
@@ -89,8 +88,8 @@ def grow_reference(p: GrowthParams, seed_xyz, rng_seed, obstacle_pts):
                     k = int(rng.next() * len(tips))
                     tips[k] = tips[-1]
                     tips.pop()
-    return (np.array([o[0] for o in out]).reshape(-1, 3), np.array([o[1] for o in out]).reshape(-1, 3),
-            np.array([o[2] for o in out], dtype=int))
+    return (np.array([o[0] for o in out]).reshape(-1, 3),
+            np.array([o[1] for o in out]).reshape(-1, 3), np.array([o[2] for o in out], dtype=int))
 
 
 SMALL = dict(branch_length_diameters=2.0, diameter_units=2.0, n_branchings=2,
@@ -214,14 +213,18 @@ def test_deterministic_in_seed():
 
 
 def test_calibration_tree_diameter():
-    """Default d reproduces the paper's mean tree diameter 107.9 +- 0.3 at Lambda=4, theta=45, B=4."""
+    """Default d gives the paper's mean tree diameter 107.9 +- 0.3 (Lambda=4, theta=45, B=4)."""
     p = GrowthParams()
     ext = []
     for r in range(12):
-        pts = grow_tree(p, [0, 0, 0], kernel_seed(0, "calibration", r)).points()
-        ext.append(pdist(pts[ConvexHull(pts).vertices]).max())
+        ext.append(grow_tree(p, [0, 0, 0], kernel_seed(0, "calibration", r)).diameter())
     assert np.mean(ext) == pytest.approx(107.9, abs=1.0)
     assert 0.05 < np.std(ext) < 1.0
+
+
+def test_diameter_equals_brute_force_pairs():
+    tree = grow_tree(GrowthParams(n_branchings=1, disk_points=4), [0, 0, 0], 11)
+    assert tree.diameter() == pytest.approx(pdist(tree.points()).max(), rel=1e-12)
 
 
 @pytest.mark.parametrize("kw", [dict(branching_angle_deg=-1), dict(branching_angle_deg=181),
@@ -229,7 +232,8 @@ def test_calibration_tree_diameter():
                                 dict(retreat_units=2.0), dict(diameter_units=0.0),
                                 dict(branch_length_diameters=0.25, diameter_units=1.0)])
 def test_invalid_params_name_the_parameter(kw):
-    with pytest.raises((ValueError, TypeError), match=next(iter(kw)) if "rule" not in kw else "rule"):
+    name = next(iter(kw))
+    with pytest.raises((ValueError, TypeError), match=name):
         GrowthParams(**kw)
 
 

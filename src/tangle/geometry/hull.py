@@ -4,9 +4,9 @@ A hull is stored as half-spaces ``n_i . x + d_i <= 0`` with unit normals, so for
 ``-max_i(n_i . x + d_i)`` is its exact distance to the hull boundary (length units of the input).
 The affine dimension of the input is found from its principal extents (an extent below
 ``1e-9`` of the largest counts as flat). Full-dimensional input goes to qhull after centring and
-scaling to unit size (so micrometre- and nanometre-sized inputs behave alike); flat input (a polygon,
-a segment or a single point) gets the half-spaces of its lower-dimensional hull plus the two planes
-bounding its thickness, so point-in-hull with a tolerance still works and the volume is 0.
+scaling to unit size (so micrometre- and nanometre-sized inputs behave alike); flat input (a
+polygon, a segment or a single point) gets the half-spaces of its lower-dimensional hull plus the
+two planes bounding its thickness, so point-in-hull with a tolerance still works; its volume is 0.
 """
 
 from __future__ import annotations
@@ -123,13 +123,13 @@ def convex_hull(points) -> ConvexHull:
 
 
 def penetration_depth(solid_points, hull: ConvexHull) -> float:
-    """Largest depth (length units) of any of ``solid_points`` inside ``hull``; < 0 if none inside."""
+    """Largest depth (length units) of ``solid_points`` inside ``hull``; < 0 if none is inside."""
     return float(-hull.excess(solid_points).min())
 
 
 def penetrates(solid_points, hull: ConvexHull, tol: float = 0.0) -> bool:
     """True if some of body A's solid (sampled by ``solid_points``) lies deeper than ``tol``
-    (length units, e.g. um) inside ``hull`` (the hull of body B). Early exit on the first such point.
+    (length units, e.g. um) inside ``hull`` (the hull of body B). Early exit on the first one.
     """
     _check_tol(tol, "tol")
     p = _points(solid_points, "solid_points")

@@ -79,6 +79,7 @@ def transform_points(points, rot, t):
     for k in range(n):
         for i in range(3):
             out[k, i] = (
-                rot[i, 0] * points[k, 0] + rot[i, 1] * points[k, 1] + rot[i, 2] * points[k, 2] + t[i]
+                rot[i, 0] * points[k, 0] + rot[i, 1] * points[k, 1] + rot[i, 2] * points[k, 2]
+                + t[i]
             )
     return out

@@ -27,7 +27,7 @@ def _as_vector(value, name: str, size: int) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Pose:
-    """Rotation (unit quaternion ``quaternion`` = (w, x, y, z)) and ``translation`` (length units)."""
+    """Rotation (unit quaternion (w, x, y, z)) and ``translation`` (length units)."""
 
     quaternion: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
     translation: np.ndarray = field(default_factory=lambda: np.zeros(3))
@@ -51,7 +51,7 @@ class Pose:
 
     @classmethod
     def from_axis_angle(cls, axis, angle_deg: float, translation=(0.0, 0.0, 0.0)) -> Pose:
-        """Rotation by ``angle_deg`` degrees about ``axis`` (normalised here), then ``translation``."""
+        """Rotation by ``angle_deg`` degrees about ``axis`` (normalised), then ``translation``."""
         a = _as_vector(axis, "axis", 3)
         n = float(np.linalg.norm(a))
         if n < 1e-12:
@@ -89,7 +89,7 @@ class Pose:
         return Pose(self.quaternion, self.translation + _as_vector(delta, "delta", 3))
 
     def rotated_about(self, centre, axis, angle_deg: float) -> Pose:
-        """This pose followed by a rotation by ``angle_deg`` about ``axis`` through world ``centre``."""
+        """This pose, then a rotation by ``angle_deg`` about ``axis`` through world ``centre``."""
         dq = Pose.from_axis_angle(axis, angle_deg).quaternion
         q, t = _k.rotate_about(
             self.quaternion, self.translation, _as_vector(centre, "centre", 3), dq

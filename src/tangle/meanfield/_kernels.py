@@ -1,15 +1,17 @@
 """numba kernels of the radial mean-field model (equation 1) on a finite-volume grid in r.
 
 Arrays are flat float64: ``rho`` has shape (n_fields, n_cells) and holds cell averages of the
-evolving fields; ``static`` (n_cells) is the sum of immobile fields (barriers) that enter every sum
-but do not evolve. ``w_lo[j]`` and ``w_hi[j]`` are A(r_{j-1/2}) / (h V_j) and A(r_{j+1/2}) / (h V_j),
-the spherical finite-volume Laplacian weights (A = r^2 face area, V_j = cell volume / 4 pi), with
-``w_lo[0] = 0`` (regularity at r = 0) and ``w_hi[-1] = 0`` (no flux at the outer radius).
+evolving fields; ``static`` (n_cells) is the sum of immobile fields (barriers) that enter every
+sum but do not evolve. ``w_lo[j]`` and ``w_hi[j]`` are A(r_{j-1/2})/(h V_j) and
+A(r_{j+1/2})/(h V_j), the spherical finite-volume Laplacian weights (A = r^2 face area,
+V_j = cell volume / 4 pi), with ``w_lo[0] = 0`` (regularity at r = 0) and ``w_hi[-1] = 0`` (no
+flux at the outer radius).
 
 One time step is Strang splitting: an exact logistic half step, one backward-Euler step of
 D_j (Lap rho)_j with D frozen at the half-step state (an M-matrix solve, so densities stay
-non-negative and every new value is a weighted mean of old ones), another exact logistic half step.
-A step whose diffusion part would lift a sum above phi_max is rejected and retried with half the step.
+non-negative and every new value is a weighted mean of old ones), another exact logistic half
+step. A step whose diffusion part would lift a sum above phi_max is rejected and retried with half
+the step; the step is doubled again (up to the nominal one) after RECOVER_STEPS accepted steps.
 """
 
 import numpy as np
@@ -18,14 +20,39 @@ from numba import njit, prange
 STATUS_OK = 0
 STATUS_STEP_UNDERFLOW = 1
 BOUND_RTOL = 1e-12
+RECOVER_STEPS = 16
+# densities below this are set to 0 after each diffusion solve: subnormal arithmetic is ~100x slower
+# and nothing below it is representable with full precision anyway
+FLUSH_DENSITY = 1e-300
 
 
 @njit(cache=True)
-def logistic_step(rho, static, k, phi_s, dt):
-    """Exact solution over ``dt`` of d rho_i/dt = K rho_i (1 - (sum_j rho_j + static)/phi_s), in place.
+def logistic_factors(static, k, phi_s, dt, num, den, gain):
+    """Per-cell factors of the exact logistic map over ``dt`` (see :func:`logistic_step`), with
+    a = K (1 - static/phi_s): for a <= 0 num = e^{a dt}, den = 1, gain = (K/phi_s)(e^{a dt} - 1)/a;
+    for a > 0 (divided through by e^{a dt}, so stiff K cannot overflow) num = 1, den = e^{-a dt},
+    gain = (K/phi_s)(1 - e^{-a dt})/a. Continuous at a = 0."""
+    for j in range(static.shape[0]):
+        a = k * (1.0 - static[j] / phi_s)
+        x = a * dt
+        if x > 0.0:
+            num[j] = 1.0
+            den[j] = np.exp(-x)
+            gain[j] = (k / phi_s) * (-np.expm1(-x) / a)
+        else:
+            num[j] = np.exp(x)
+            den[j] = 1.0
+            gain[j] = (k / phi_s) * (dt if x == 0.0 else np.expm1(x) / a)
+
+
+@njit(cache=True)
+def logistic_step(rho, num, den, gain):
+    """Exact solution of d rho_i/dt = K rho_i (1 - (sum_j rho_j + static)/phi_s) over the step of
+    :func:`logistic_factors`, in place.
 
     All evolving fields share the per-capita rate, so their sum S obeys a logistic equation with
-    rate a = K (1 - static/phi_s) and each field keeps its share of S.
+    rate a = K (1 - static/phi_s): S(dt) = S e^{a dt} / (1 + S (K/phi_s)(e^{a dt} - 1)/a), and each
+    field keeps its share of S.
     """
     n_fields, n_cells = rho.shape
     for j in range(n_cells):
@@ -34,13 +61,7 @@ def logistic_step(rho, static, k, phi_s, dt):
             s += rho[i, j]
         if s <= 0.0:
             continue
-        a = k * (1.0 - static[j] / phi_s)
-        x = a * dt
-        growth = np.exp(x)
-        # (e^{a dt} - 1)/a, continuous at a = 0
-        g = dt if x == 0.0 else np.expm1(x) / a
-        s_new = s * growth / (1.0 + s * (k / phi_s) * g)
-        f = s_new / s
+        f = num[j] / (den[j] + s * gain[j])
         for i in range(n_fields):
             rho[i, j] *= f
 
@@ -48,7 +69,8 @@ def logistic_step(rho, static, k, phi_s, dt):
 @njit(cache=True)
 def diffusion_step(rho, static, d0, phi_max, dt, w_lo, w_hi, c_prime, d_prime):
     """One backward-Euler step of d rho_i/dt = D_j (Lap rho_i)_j with D_j = D0 (1 - S_j/phi_max)
-    frozen at the current state, in place (Thomas algorithm; ``c_prime``, ``d_prime`` are work)."""
+    frozen at the current state, in place (Thomas algorithm; ``c_prime``, ``d_prime`` are work).
+    Results below FLUSH_DENSITY are set to 0."""
     n_fields, n_cells = rho.shape
     # diffusivity from the current total, one factorisation shared by all fields
     for j in range(n_cells):
@@ -74,8 +96,11 @@ def diffusion_step(rho, static, d0, phi_max, dt, w_lo, w_hi, c_prime, d_prime):
         for j in range(n_cells):
             prev = (rho[i, j] - d_prime[0, j] * prev) * d_prime[1, j]
             rho[i, j] = prev
+        if rho[i, n_cells - 1] < FLUSH_DENSITY:
+            rho[i, n_cells - 1] = 0.0
         for j in range(n_cells - 2, -1, -1):
-            rho[i, j] -= c_prime[j] * rho[i, j + 1]
+            x = rho[i, j] - c_prime[j] * rho[i, j + 1]
+            rho[i, j] = x if x >= FLUSH_DENSITY else 0.0
 
 
 @njit(cache=True)
@@ -112,22 +137,43 @@ def _probe_value(rho, field, cell_a, cell_b, weight_b):
 
 
 @njit(cache=True)
-def integrate(rho, static, k, d0, phi_s, phi_max, dt_nominal, dt_min, t_end, w_lo, w_hi,
-              snap_times, snaps, probe, threshold, stop_at_crossing):
+def integrate(
+    rho,
+    static,
+    k,
+    d0,
+    phi_s,
+    phi_max,
+    dt_nominal,
+    dt_min,
+    t_end,
+    w_lo,
+    w_hi,
+    snap_times,
+    snaps,
+    probe,
+    threshold,
+    stop_at_crossing,
+):
     """Integrate from t = 0 to ``t_end`` in place; returns (t_cross, t_reached, n_steps, n_rejected,
     status).
 
     ``snap_times`` (sorted, <= t_end) are hit exactly and the state is copied into ``snaps``
     (n_snaps, n_fields, n_cells). ``probe`` = (field, cell_a, cell_b, weight_b) as float64 defines
-    the probe value (1 - w) rho[field, a] + w rho[field, b]; ``t_cross`` is the first time it reaches
-    ``threshold`` (linear interpolation within the step; -1 if never). With ``stop_at_crossing`` the
-    run ends at the crossing. ``status`` is STATUS_STEP_UNDERFLOW when a step below ``dt_min`` would
-    still break the phi_max bound.
+    the probe value (1 - w) rho[field, a] + w rho[field, b]; ``t_cross`` is the first time it
+    reaches ``threshold`` (linear interpolation within the step; -1 if never). With
+    ``stop_at_crossing`` the run ends at the crossing. ``status`` is STATUS_STEP_UNDERFLOW when a
+    step below ``dt_min`` would still break the phi_max bound.
     """
     n_fields, n_cells = rho.shape
     c_prime = np.empty(n_cells)
     d_prime = np.empty((2, n_cells))
     backup = np.empty_like(rho)
+    num = np.empty(n_cells)
+    den = np.empty(n_cells)
+    gain = np.empty(n_cells)
+    h_factors = -1.0
+    n_ok = 0
     field = int(probe[0])
     cell_a = int(probe[1])
     cell_b = int(probe[2])
@@ -157,22 +203,28 @@ def integrate(rho, static, k, d0, phi_s, phi_max, dt_nominal, dt_min, t_end, w_l
             h = snap_times[i_snap] - t
             t_target = snap_times[i_snap]
         backup[:, :] = rho
-        logistic_step(rho, static, k, phi_s, 0.5 * h)
+        if h != h_factors:
+            logistic_factors(static, k, phi_s, 0.5 * h, num, den, gain)
+            h_factors = h
+        logistic_step(rho, num, den, gain)
         diffusion_step(rho, static, d0, phi_max, h, w_lo, w_hi, c_prime, d_prime)
         if _bound_broken(rho, static, phi_max):
             rho[:, :] = backup
             n_rejected += 1
+            n_ok = 0
             dt = 0.5 * h
             if dt < dt_min:
                 return t_cross, t, n_steps, n_rejected, STATUS_STEP_UNDERFLOW
             continue
-        logistic_step(rho, static, k, phi_s, 0.5 * h)
+        logistic_step(rho, num, den, gain)
         _clip_to_bound(rho, static, phi_max)
         t_new = t_target
         n_steps += 1
-        # recover towards the nominal step after a rejection
-        if dt < dt_nominal:
+        # after a rejection, try a doubled step only once RECOVER_STEPS steps in a row succeeded
+        n_ok += 1
+        if dt < dt_nominal and n_ok >= RECOVER_STEPS:
             dt = min(dt_nominal, 2.0 * dt)
+            n_ok = 0
         p_new = _probe_value(rho, field, cell_a, cell_b, weight_b)
         if t_cross < 0.0 and p_new >= threshold:
             t_cross = t + h * (threshold - p_old) / (p_new - p_old)
@@ -187,8 +239,22 @@ def integrate(rho, static, k, d0, phi_s, phi_max, dt_nominal, dt_min, t_end, w_l
 
 
 @njit(cache=True, parallel=True)
-def integrate_many(rho0, statics, k, d0, phi_s, phi_max, dt_nominal, dt_min, t_end, w_lo, w_hi,
-                   probes, thresholds, out):
+def integrate_many(
+    rho0,
+    statics,
+    k,
+    d0,
+    phi_s,
+    phi_max,
+    dt_nominal,
+    dt_min,
+    t_end,
+    w_lo,
+    w_hi,
+    probes,
+    thresholds,
+    out,
+):
     """Run independent single-field cases in parallel, stopping each at its probe crossing.
 
     ``rho0`` (n_cases, n_cells) initial densities, ``statics`` (n_cases, n_cells) barriers,
@@ -202,8 +268,23 @@ def integrate_many(rho0, statics, k, d0, phi_s, phi_max, dt_nominal, dt_min, t_e
         rho[0, :] = rho0[c]
         snaps = np.empty((0, 1, n_cells))
         t_cross, t_reached, n_steps, n_rejected, status = integrate(
-            rho, statics[c], k, d0, phi_s, phi_max, dt_nominal, dt_min, t_end, w_lo, w_hi,
-            no_snaps, snaps, probes[c], thresholds[c], True)
+            rho,
+            statics[c],
+            k,
+            d0,
+            phi_s,
+            phi_max,
+            dt_nominal,
+            dt_min,
+            t_end,
+            w_lo,
+            w_hi,
+            no_snaps,
+            snaps,
+            probes[c],
+            thresholds[c],
+            True,
+        )
         out[c, 0] = t_cross
         out[c, 1] = t_reached
         out[c, 2] = n_steps

@@ -17,11 +17,15 @@ class RadialGrid:
     n_cells: int
 
     def __post_init__(self):
-        if not (isinstance(self.radius, (int, float)) and math.isfinite(self.radius)
-                and self.radius > 0):
+        if not (
+            isinstance(self.radius, (int, float)) and math.isfinite(self.radius) and self.radius > 0
+        ):
             raise ValueError(f"radius must be a finite number > 0, got {self.radius!r}")
-        if isinstance(self.n_cells, bool) or not isinstance(self.n_cells, (int, np.integer)) \
-                or not 3 <= self.n_cells <= 10**7:
+        if (
+            isinstance(self.n_cells, bool)
+            or not isinstance(self.n_cells, (int, np.integer))
+            or not 3 <= self.n_cells <= 10**7
+        ):
             raise ValueError(f"n_cells must be an integer in [3, 1e7], got {self.n_cells!r}")
 
     @property

@@ -1,6 +1,7 @@
 """Parameters of equation 1 and its closed-form consequences (all quantities dimensionless).
 
-d rho_i/dt = K rho_i (1 - sum_j rho_j / phi_s) + D(r) Lap rho_i,  D(r) = D0 (1 - sum_j rho_j / phi_max).
+d rho_i/dt = K rho_i (1 - sum_j rho_j / phi_s) + D(r) Lap rho_i,
+D(r) = D0 (1 - sum_j rho_j / phi_max).
 
 Lengths are in units of the cluster-barrier distance of the tunnelling scenario, times in
 ``time_units`` (1/K for K = 1).
@@ -20,7 +21,8 @@ def _positive(name: str, value: float) -> None:
 @dataclass(frozen=True)
 class Model:
     """Equation 1: ``growth_rate`` K (1/time_units), ``diffusivity`` D0 (length^2/time_units),
-    solidified density ``phi_s`` and maximum packing ``phi_max`` (volume fractions, phi_s <= phi_max)."""
+    solidified density ``phi_s`` and maximum packing ``phi_max`` (volume fractions,
+    phi_s <= phi_max)."""
 
     growth_rate: float = 1.0
     diffusivity: float = 0.01
@@ -28,17 +30,25 @@ class Model:
     phi_max: float = 0.5
 
     def __post_init__(self):
-        if not (isinstance(self.growth_rate, (int, float)) and math.isfinite(self.growth_rate)
-                and self.growth_rate >= 0):
+        if not (
+            isinstance(self.growth_rate, (int, float))
+            and math.isfinite(self.growth_rate)
+            and self.growth_rate >= 0
+        ):
             raise ValueError(f"growth_rate must be a finite number >= 0, got {self.growth_rate!r}")
-        if not (isinstance(self.diffusivity, (int, float)) and math.isfinite(self.diffusivity)
-                and self.diffusivity >= 0):
+        if not (
+            isinstance(self.diffusivity, (int, float))
+            and math.isfinite(self.diffusivity)
+            and self.diffusivity >= 0
+        ):
             raise ValueError(f"diffusivity must be a finite number >= 0, got {self.diffusivity!r}")
         _positive("phi_s", self.phi_s)
         _positive("phi_max", self.phi_max)
         if self.phi_max > 1 or self.phi_s > self.phi_max:
             raise ValueError(
-                f"need 0 < phi_s <= phi_max <= 1, got phi_s={self.phi_s!r}, phi_max={self.phi_max!r}")
+                f"need 0 < phi_s <= phi_max <= 1, got phi_s={self.phi_s!r}, "
+                f"phi_max={self.phi_max!r}"
+            )
 
     @property
     def front_speed(self) -> float:
@@ -51,9 +61,11 @@ class Model:
         density grows there instead) and 0 at sigma0 = phi_max."""
         if not (0 <= barrier_density <= self.phi_max):
             raise ValueError(
-                f"barrier_density must be in [0, phi_max={self.phi_max}], got {barrier_density!r}")
+                f"barrier_density must be in [0, phi_max={self.phi_max}], got {barrier_density!r}"
+            )
         excess = barrier_density / self.phi_s - 1.0
         if excess <= 0 or self.growth_rate == 0:
             return math.inf
-        return math.sqrt(self.diffusivity * (1.0 - barrier_density / self.phi_max)
-                         / (self.growth_rate * excess))
+        return math.sqrt(
+            self.diffusivity * (1.0 - barrier_density / self.phi_max) / (self.growth_rate * excess)
+        )

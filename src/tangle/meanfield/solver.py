@@ -35,8 +35,10 @@ class Discretisation:
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
         if self.dt_min_time_units > self.dt_time_units:
-            raise ValueError(f"dt_min_time_units={self.dt_min_time_units!r} exceeds "
-                             f"dt_time_units={self.dt_time_units!r}")
+            raise ValueError(
+                f"dt_min_time_units={self.dt_min_time_units!r} exceeds "
+                f"dt_time_units={self.dt_time_units!r}"
+            )
 
     @property
     def grid(self) -> RadialGrid:
@@ -57,8 +59,8 @@ class Probe:
 @dataclass(frozen=True)
 class Solution:
     """Result of :func:`integrate`: final densities (n_fields, n_cells), snapshots at
-    ``snapshot_times`` (n_snaps, n_fields, n_cells), probe crossing time (inf if never), time reached,
-    accepted and rejected steps."""
+    ``snapshot_times`` (n_snaps, n_fields, n_cells), probe crossing time (inf if never), time
+    reached, accepted and rejected steps."""
 
     rho: np.ndarray
     snapshot_times: np.ndarray
@@ -87,23 +89,35 @@ def check_state(model: Model, rho: np.ndarray, static: np.ndarray, n_cells: int)
     total = rho.sum(axis=0) + static
     if total.max() > model.phi_max * (1 + _kernels.BOUND_RTOL):
         j = int(total.argmax())
-        raise ValueError(f"total density {total[j]!r} in cell {j} exceeds phi_max={model.phi_max}; "
-                         "allowed: sum of all densities <= phi_max")
+        raise ValueError(
+            f"total density {total[j]!r} in cell {j} exceeds phi_max={model.phi_max}; "
+            "allowed: sum of all densities <= phi_max"
+        )
 
 
-def integrate(model: Model, disc: Discretisation, rho0, t_end_time_units: float, static=None,
-              snapshot_times=(), probe: Probe | None = None) -> Solution:
+def integrate(
+    model: Model,
+    disc: Discretisation,
+    rho0,
+    t_end_time_units: float,
+    static=None,
+    snapshot_times=(),
+    probe: Probe | None = None,
+) -> Solution:
     """Integrate equation 1 from the cell averages ``rho0`` (n_fields, n_cells) for
     ``t_end_time_units``, with immobile densities ``static`` (n_cells, default none)."""
     grid = disc.grid
     rho = np.array(rho0, dtype=np.float64, ndmin=2, copy=True, order="C")
-    static = (np.zeros(grid.n_cells) if static is None
-              else np.ascontiguousarray(static, dtype=np.float64))
+    static = (
+        np.zeros(grid.n_cells) if static is None else np.ascontiguousarray(static, dtype=np.float64)
+    )
     check_state(model, rho, static, grid.n_cells)
     if not (math.isfinite(t_end_time_units) and t_end_time_units >= 0):
         raise ValueError(f"t_end_time_units must be finite and >= 0, got {t_end_time_units!r}")
     snap_t = np.asarray(snapshot_times, dtype=np.float64).ravel()
-    if snap_t.size and (np.any(np.diff(snap_t) < 0) or snap_t[0] < 0 or snap_t[-1] > t_end_time_units):
+    if snap_t.size and (
+        np.any(np.diff(snap_t) < 0) or snap_t[0] < 0 or snap_t[-1] > t_end_time_units
+    ):
         raise ValueError(f"snapshot_times must be sorted within [0, {t_end_time_units}]")
     if probe is None:
         probe_arr, threshold, stop = np.array([0.0, 0.0, 0.0, 0.0]), math.inf, False
@@ -116,12 +130,34 @@ def integrate(model: Model, disc: Discretisation, rho0, t_end_time_units: float,
     snaps = np.zeros((snap_t.size, rho.shape[0], grid.n_cells))
     w_lo, w_hi = grid.laplacian_weights
     t_cross, t_reached, n_steps, n_rejected, status = _kernels.integrate(
-        rho, static, float(model.growth_rate), float(model.diffusivity), float(model.phi_s),
-        float(model.phi_max), float(disc.dt_time_units), float(disc.dt_min_time_units),
-        float(t_end_time_units), w_lo, w_hi, snap_t, snaps, probe_arr, threshold, stop)
+        rho,
+        static,
+        float(model.growth_rate),
+        float(model.diffusivity),
+        float(model.phi_s),
+        float(model.phi_max),
+        float(disc.dt_time_units),
+        float(disc.dt_min_time_units),
+        float(t_end_time_units),
+        w_lo,
+        w_hi,
+        snap_t,
+        snaps,
+        probe_arr,
+        threshold,
+        stop,
+    )
     if status == _kernels.STATUS_STEP_UNDERFLOW:
-        raise BoundError(f"the phi_max bound needs a step below dt_min_time_units="
-                         f"{disc.dt_min_time_units} at t={t_reached:.6g}")
-    return Solution(rho=rho, snapshot_times=snap_t, snapshots=snaps,
-                    crossing_time=math.inf if t_cross < 0 else float(t_cross),
-                    time_reached=float(t_reached), n_steps=int(n_steps), n_rejected=int(n_rejected))
+        raise BoundError(
+            f"the phi_max bound needs a step below dt_min_time_units="
+            f"{disc.dt_min_time_units} at t={t_reached:.6g}"
+        )
+    return Solution(
+        rho=rho,
+        snapshot_times=snap_t,
+        snapshots=snaps,
+        crossing_time=math.inf if t_cross < 0 else float(t_cross),
+        time_reached=float(t_reached),
+        n_steps=int(n_steps),
+        n_rejected=int(n_rejected),
+    )

@@ -68,7 +68,8 @@ class SyntheticStack:
     grown: Cells
 
 
-def grow_block(params: SyntheticParams, seed: int, replicate: int) -> tuple[Cells, np.ndarray]:
+def grow_block(params: SyntheticParams, seed: int, replicate: int,
+               scene: str = "sem") -> tuple[Cells, np.ndarray]:
     """Grow and fracture the cells of one block; returns the cells (coordinates relative to the
     block's corner) and their fracture gaps (um)."""
     cp = params.cluster
@@ -77,7 +78,7 @@ def grow_block(params: SyntheticParams, seed: int, replicate: int) -> tuple[Cell
     volume = float(np.prod(box))
     mean_cell = 4.0 / 3.0 * np.pi * (0.5 * cp.mean_length_um) * (0.5 * cp.mean_diameter_um) ** 2
     n_founders = max(1, int(round(params.packing * volume / (mean_cell * params.cells_per_cluster))))
-    rng = generator(seed, "sem-synthetic", replicate)
+    rng = generator(seed, scene, "grow", replicate)
     cells = grow(cp, rng, box, n_founders, params.packing * volume)
     fracture(cells, rng, params.branch_cells)
     gaps = draw_gaps(cells, params.render, rng)
@@ -86,14 +87,15 @@ def grow_block(params: SyntheticParams, seed: int, replicate: int) -> tuple[Cell
     return cells, gaps
 
 
-def generate(params: SyntheticParams, seed: int, replicate: int = 0) -> SyntheticStack:
-    """One synthetic stack, a function of (seed, params, replicate)."""
-    cells, gaps = grow_block(params, seed, replicate)
+def generate(params: SyntheticParams, seed: int, replicate: int = 0,
+             scene: str = "sem") -> SyntheticStack:
+    """One synthetic stack, a function of (seed, scene, params, replicate)."""
+    cells, gaps = grow_block(params, seed, replicate, scene)
     voxel = np.asarray(params.voxel_um, dtype=np.float64)
     shape = params.shape
     origin = 0.5 * voxel
     image, labels = render(cells, gaps, origin, voxel, shape, params.render,
-                           generator(seed, "sem-render", replicate))
+                           generator(seed, scene, "render", replicate))
     counts = np.bincount(labels.ravel(), minlength=cells.n + 1)
     visible = counts[1:] > 0
     extent = voxel * np.asarray(shape)

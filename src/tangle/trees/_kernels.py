@@ -154,17 +154,19 @@ def grow_kernel(
 ):
     """Grow one tree from six tips at ``seed_xyz`` along the cardinal axes.
 
-    Every time step each live tip proposes to advance 1 unit along its direction. A proposal closer
-    than ``contact_units`` to an obstacle point is rejected: the tip moves to the proposal minus
-    ``retreat_units`` along its direction and turns (rule 0: random direction orthogonal to the last;
-    rule 2: 45 degrees off the last at random azimuth) or dies (rule 1); nothing is deposited. An
-    accepted proposal is deposited. Each tip splits every ``segment_steps`` steps into two tips at
-    ``half_angle_rad`` either side of its axis in a plane of uniformly random azimuth, ``n_branchings``
-    times; growth ends one segment after the last split. When ``max_tips > 0`` and a split leaves more
-    live tips than that, random tips are pruned down to ``max_tips``.
+    Every time step each live tip proposes to advance 1 unit along its direction. A proposal
+    closer than ``contact_units`` to an obstacle point is rejected: the tip moves to the proposal
+    minus ``retreat_units`` along its direction and turns (rule 0: random direction orthogonal to
+    the last; rule 2: 45 degrees off the last at random azimuth) or dies (rule 1); nothing is
+    deposited. An accepted proposal is deposited. Each tip splits every ``segment_steps`` steps
+    into two tips at ``half_angle_rad`` either side of its axis in a plane of uniformly random
+    azimuth, ``n_branchings`` times; growth ends one segment after the last split. When
+    ``max_tips > 0`` and a split leaves more live tips than that, random tips are pruned down to
+    ``max_tips``.
 
-    Returns (positions (n, 3), directions (n, 3), generation (n,), n_rejected, n_died): the deposited
-    tip positions in order of deposition, the tip direction there and the number of splits behind it.
+    Returns (positions (n, 3), directions (n, 3), generation (n,), n_rejected, n_died): the
+    deposited tip positions in order of deposition, the tip direction there and the number of
+    splits behind it.
     """
     state = np.empty(1, dtype=np.uint64)
     state[0] = np.uint64(rng_seed)

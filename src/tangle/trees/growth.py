@@ -17,6 +17,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+from scipy.spatial.distance import pdist
 
 from tangle.trees import _kernels
 
@@ -29,9 +31,10 @@ class GrowthParams:
     """Geometry and collision rule of a growing tree.
 
     ``branch_length_diameters`` is Lambda (segment length between splits in branch diameters);
-    ``branching_angle_deg`` is theta, the angle between the two daughter tips (each daughter leaves at
-    theta / 2 from the parent axis; the Methods' [30, 180] degree range); ``n_branchings`` is B.
-    ``retreat_units`` is how far a rejected tip moves back from its rejected proposal (Methods: 0.5).
+    ``branching_angle_deg`` is theta, the angle between the two daughter tips (each daughter
+    leaves at theta / 2 from the parent axis; the Methods' [30, 180] degree range);
+    ``n_branchings`` is B. ``retreat_units`` is how far a rejected tip moves back from its rejected
+    proposal (Methods: 0.5).
     ``max_tips`` caps the live tips (0: no cap), pruning random tips after a split.
     """
 
@@ -57,7 +60,8 @@ class GrowthParams:
         if self.segment_steps < 1:
             raise ValueError(
                 f"branch_length_diameters * diameter_units = "
-                f"{self.branch_length_diameters * self.diameter_units} rounds to 0 steps; need >= 1")
+                f"{self.branch_length_diameters * self.diameter_units} rounds to 0 steps; "
+                "need >= 1")
 
     @property
     def segment_steps(self) -> int:
@@ -87,18 +91,30 @@ class Tree:
     n_died: int
 
     def points(self) -> np.ndarray:
-        """The deposited disk points (n * disk_points, 3): a sunflower disk of diameter d per step."""
+        """The deposited disk points (n * disk_points, 3): one sunflower disk of diameter d per
+        deposit."""
         return disk_points(self.centreline, self.directions, self.params.diameter_units,
                            self.params.disk_points)
 
     def centre_of_mass(self) -> np.ndarray:
-        """Centroid of the tube (units): the centreline mean, as every step deposits equal volume."""
+        """Centroid of the tube (units): the centreline mean (every deposit adds equal volume)."""
         return self.centreline.mean(axis=0)
 
     def r_max(self) -> float:
         """The Methods' farthest reach max |r - r_bar| over the disk points (units)."""
         p = self.points()
         return float(np.sqrt(((p - self.centre_of_mass()) ** 2).sum(axis=1).max()))
+
+    def diameter(self) -> float:
+        """Largest distance between two disk points (units): the calibrated tree diameter."""
+        p = self.points()
+        if len(p) < 2:
+            return 0.0
+        try:
+            p = p[ConvexHull(p).vertices]
+        except QhullError:
+            pass
+        return float(pdist(p).max())
 
     def translated(self, shift_units) -> Tree:
         """The same tree moved rigidly by ``shift_units`` (3,)."""

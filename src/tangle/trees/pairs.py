@@ -17,6 +17,7 @@ from tangle.trees.growth import GrowthParams, PointObstacle, Tree, grow_tree, tr
 SCENE_APART = "trees_apart"
 SCENE_NEARBY = "trees_grown_nearby"
 SCENE_PHASE = "trees_phase"
+SCENE_PUSH = "trees_push"
 
 
 def param_keys(params: GrowthParams) -> tuple:
@@ -61,8 +62,8 @@ def apart_pair(params: GrowthParams, seed: int, replicate: int) -> tuple[Tree, T
 
 def nearby_pair(params: GrowthParams, seed: int, replicate: int,
                 seed_distance_units: float = 50.0) -> tuple[Tree, Tree, int]:
-    """Figure 3c: a tree grown alone, then a second seeded ``seed_distance_units`` from its centre of
-    mass (redrawn if the seed overlaps it) and grown with its tips deflecting off the first.
+    """Figure 3c: a tree grown alone, then a second seeded ``seed_distance_units`` from its centre
+    of mass (redrawn if the seed overlaps it) and grown with its tips deflecting off the first.
 
     Returns (first, second, number of seed redraws).
     """

@@ -1,0 +1,178 @@
+"""Accuracy-versus-cost studies of the engine's overlap volume and yes/no collision test.
+
+Both use two synthetic branches of ellipsoidal cells (:mod:`tangle.geometry.branches`) in close
+contact, whose exact overlap is known from the line-integral reference
+(:func:`tangle.geometry.exact.ellipsoid_union_overlap_volume`). Rows follow
+:mod:`tangle.accuracy` (panel, knob, knob_value, error, error_label, cost, cost_label, is_default,
+note); the collision study also returns its per-gap table.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from tangle.geometry.bodies import Body
+from tangle.geometry.branches import BranchShape, posed_cells, synthetic_branch
+from tangle.geometry.exact import ellipsoid_union_overlap_volume
+from tangle.geometry.field import StaticField
+from tangle.geometry.pose import Pose, random_axes, random_translations
+from tangle.geometry.queries import collides, overlap_volume
+from tangle.rng import generator
+
+
+@dataclass(frozen=True)
+class EngineAccuracyParameters:
+    """Branch size, spacings tried (um), default spacing, poses, reference line spacing (um),
+    target overlap (um^3) and collision gaps (um, along the approach direction)."""
+
+    n_cells: int = 20
+    spacings_um: tuple = (0.6, 0.4, 0.3, 0.2)
+    default_spacing_um: float = 0.3
+    n_poses: int = 12
+    reference_line_um: float = 0.01
+    target_overlap_um3: float = 60.0
+    gaps_um: tuple = (-0.4, -0.2, -0.1, -0.05, 0.05, 0.1, 0.2, 0.4, 0.6, 0.8, 1.2)
+    repeats: int = 20
+
+    def __post_init__(self) -> None:
+        if int(self.n_cells) != self.n_cells or self.n_cells < 1:
+            raise ValueError(f"n_cells must be a positive integer, got {self.n_cells!r}")
+        if len(self.spacings_um) == 0 or min(self.spacings_um) <= 0:
+            raise ValueError(f"spacings_um must be positive values, got {self.spacings_um!r}")
+        if self.default_spacing_um not in self.spacings_um:
+            raise ValueError(f"default_spacing_um={self.default_spacing_um!r} must be one of "
+                             f"spacings_um {self.spacings_um!r}")
+        for name in ("n_poses", "repeats"):
+            if int(getattr(self, name)) != getattr(self, name) or getattr(self, name) < 1:
+                raise ValueError(f"{name} must be a positive integer, got {getattr(self, name)!r}")
+        if not self.reference_line_um > 0 or not self.target_overlap_um3 > 0:
+            raise ValueError("reference_line_um and target_overlap_um3 must be > 0")
+
+
+def contact_pair(n_cells: int, seed: int, target_overlap_um3: float, line_um: float = 0.05):
+    """Cells of a static branch A and a moving branch B, and B's translation along a fixed
+    approach direction at which their exact overlap is about ``target_overlap_um3``; also the
+    direction (unit) and the distance of first contact along it."""
+    shape = BranchShape(n_cells=n_cells)
+    a = synthetic_branch(shape, generator(seed, "engine-branch", "A"))
+    b = synthetic_branch(shape, generator(seed, "engine-branch", "B"))
+    ca = np.average(a[0], axis=0)
+    cb = np.average(b[0], axis=0)
+    u = np.array([0.6, -0.48, 0.64])
+    u /= np.linalg.norm(u)
+
+    def at(s):
+        return posed_cells(b, np.eye(3), ca - cb + s * u)
+
+    def vol(s):
+        return ellipsoid_union_overlap_volume(a, at(s), line_um)
+
+    hi = 0.0
+    while vol(hi) > 0:
+        hi += 10.0
+    lo = 0.0
+    for _ in range(40):  # contact distance: vol(lo) > 0 == vol(hi)
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if vol(mid) > 0 else (lo, mid)
+    contact = hi
+    lo2, hi2 = 0.0, contact
+    for _ in range(30):  # distance with overlap ~ target
+        mid = 0.5 * (lo2 + hi2)
+        lo2, hi2 = (mid, hi2) if vol(mid) > target_overlap_um3 else (lo2, mid)
+    return a, b, ca - cb + hi2 * u, u, ca - cb + contact * u
+
+
+def _timed(fn, repeats: int) -> tuple[float, float]:
+    value = fn()
+    t0 = time.perf_counter()
+    for _ in range(repeats):
+        fn()
+    return value, (time.perf_counter() - t0) / repeats
+
+
+def overlap_accuracy_rows(params: EngineAccuracyParameters, seed: int) -> list[dict]:
+    """Rows: mean |relative error| of the overlap volume vs time per query, per spacing and
+    estimator (plain trilinear, Richardson-extrapolated), over poses near contact."""
+    a, b, t_contact, _, _ = contact_pair(params.n_cells, seed, params.target_overlap_um3)
+    rng = generator(seed, "engine-accuracy", "overlap-poses")
+    axes = random_axes(rng, params.n_poses)
+    shifts = random_translations(rng, params.n_poses, 0.4)
+    angles = rng.uniform(-2.0, 2.0, params.n_poses)
+    b_centre = np.average(b[0], axis=0)
+    poses = [Pose.identity().translated(t_contact).rotated_about(b_centre + t_contact, ax, ang)
+             .translated(sh) for ax, ang, sh in zip(axes, angles, shifts, strict=True)]
+    exact = np.array([ellipsoid_union_overlap_volume(a, posed_cells(b, p.matrix, p.translation),
+                                                     params.reference_line_um) for p in poses])
+    rows = []
+    for h in params.spacings_um:
+        body_a = Body.from_ellipsoids(*a[:2], h, rotations=a[2])
+        body_b = Body.from_ellipsoids(*b[:2], h, rotations=b[2])
+        field = StaticField([body_a.solid])
+        for extrapolate, label in ((False, "trilinear"), (True, "extrapolated (h, 2h)")):
+            errs, costs = [], []
+            for p, ex in zip(poses, exact, strict=True):
+                v, dt = _timed(lambda p=p, e=extrapolate: overlap_volume(body_b, field, p, e),
+                               params.repeats)
+                errs.append(abs(v - ex) / ex)
+                costs.append(dt)
+            rows.append(dict(
+                panel="engine: overlap volume of two branches", knob=f"voxel spacing h (um), {label}",
+                knob_value=h, error=float(np.mean(errs)),
+                error_label="mean |relative error| vs exact line integral",
+                cost=float(np.mean(costs)), cost_label="time per query (s)",
+                is_default=bool(extrapolate and h == params.default_spacing_um),
+                note=f"{params.n_cells}-cell branches, {params.n_poses} poses, exact overlap "
+                     f"{exact.min():.1f}-{exact.max():.1f} um^3, max error {max(errs):.2e}",
+            ))
+    return rows
+
+
+def collision_accuracy(params: EngineAccuracyParameters, seed: int):
+    """Rows (misclassified fraction vs time per query, per spacing) and a per-gap table of
+    missed and false collisions. Poses: B moved along the approach direction to
+    ``contact + gap`` (gap < 0 overlaps), each also turned by a small random rotation about the
+    contact point; truth from the exact line-integral overlap (> 0)."""
+    a, b, _, u, t_contact = contact_pair(params.n_cells, seed, params.target_overlap_um3)
+    rng = generator(seed, "engine-accuracy", "collision-poses")
+    b_centre = np.average(b[0], axis=0)
+    cases = []
+    for g in params.gaps_um:
+        for ax, ang in zip(random_axes(rng, params.n_poses), rng.uniform(-1, 1, params.n_poses),
+                           strict=True):
+            p = Pose.identity().translated(t_contact + g * u).rotated_about(
+                b_centre + t_contact, ax, ang)
+            truth = ellipsoid_union_overlap_volume(a, posed_cells(b, p.matrix, p.translation),
+                                                   params.reference_line_um) > 0
+            cases.append((g, p, truth))
+    rows, per_gap = [], []
+    for h in params.spacings_um:
+        body_a = Body.from_ellipsoids(*a[:2], h, rotations=a[2])
+        body_b = Body.from_ellipsoids(*b[:2], h, rotations=b[2])
+        field = StaticField([body_a.solid])
+        results = []
+        for g, p, truth in cases:
+            hit, dt = _timed(lambda p=p: collides(body_b, field, p), params.repeats)
+            results.append((g, truth, hit, dt))
+        missed = sum(1 for _, t, hit, _ in results if t and not hit)
+        false = sum(1 for _, t, hit, _ in results if hit and not t)
+        rows.append(dict(
+            panel="engine: yes/no collision", knob="voxel spacing h (um)", knob_value=h,
+            error=(missed + false) / len(results),
+            error_label="fraction of poses misclassified (gaps -0.4..1.2 um)",
+            cost=float(np.mean([r[3] for r in results])), cost_label="time per query (s)",
+            is_default=bool(h == params.default_spacing_um),
+            note=f"missed {missed}, false {false} of {len(results)}",
+        ))
+        for g in params.gaps_um:
+            sel = [r for r in results if r[0] == g]
+            per_gap.append(dict(
+                spacing_um=h, gap_um=g, n=len(sel),
+                true_collisions=sum(1 for r in sel if r[1]),
+                missed=sum(1 for r in sel if r[1] and not r[2]),
+                false_collisions=sum(1 for r in sel if r[2] and not r[1]),
+                time_per_query_s=float(np.mean([r[3] for r in sel])),
+            ))
+    return rows, per_gap

@@ -1,0 +1,110 @@
+"""Scenes: bodies plus the effects a simulation uses; the engine builds only what they need.
+
+Effects: ``translate`` and ``rotate`` (random moves), ``collide_reject`` (hard rejection with the
+yes/no test), ``collide_anneal`` (annealed acceptance on overlap volume), ``push`` (push along the
+line of centres until contact, needs the yes/no test) and ``drag`` (overlap volume along
+directions). The static field of the non-moving bodies is built only if an effect needs one; its
+collision arrays only for ``collide_reject`` / ``push``, its overlap arrays only for
+``collide_anneal`` / ``drag``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from tangle.geometry.bodies import Body
+from tangle.geometry.field import StaticField
+from tangle.geometry.queries import collision_arguments, overlap_arguments
+
+EFFECTS = frozenset({"translate", "rotate", "collide_reject", "collide_anneal", "push", "drag"})
+_NEEDS_COLLISION = frozenset({"collide_reject", "push"})
+_NEEDS_VOLUME = frozenset({"collide_anneal", "drag"})
+
+
+@dataclass(frozen=True)
+class Scene:
+    """``bodies[moving]`` moves; the others are static. ``length_unit`` names the bodies' unit."""
+
+    name: str
+    bodies: tuple
+    effects: frozenset
+    moving: int = 0
+    length_unit: str = "um"
+    _cache: dict = field(default_factory=dict, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"name must be a non-empty string, got {self.name!r}")
+        bodies = tuple(self.bodies)
+        if len(bodies) == 0 or not all(isinstance(b, Body) for b in bodies):
+            raise TypeError("bodies must be a non-empty sequence of Body")
+        effects = frozenset(self.effects)
+        unknown = effects - EFFECTS
+        if unknown:
+            raise ValueError(
+                f"unknown effects {sorted(unknown)}; allowed effects are {sorted(EFFECTS)}")
+        if {"collide_reject", "collide_anneal"} <= effects:
+            raise ValueError("effects collide_reject and collide_anneal exclude each other")
+        if int(self.moving) != self.moving or not 0 <= self.moving < len(bodies):
+            raise ValueError(
+                f"moving must index bodies (0..{len(bodies) - 1}), got {self.moving!r}")
+        if effects & (_NEEDS_COLLISION | _NEEDS_VOLUME) and len(bodies) < 2:
+            raise ValueError(f"effects {sorted(effects & (_NEEDS_COLLISION | _NEEDS_VOLUME))} "
+                             "need at least one static body")
+        object.__setattr__(self, "bodies", bodies)
+        object.__setattr__(self, "effects", effects)
+
+    @property
+    def moving_body(self) -> Body:
+        return self.bodies[self.moving]
+
+    @property
+    def static_bodies(self) -> tuple:
+        return tuple(b for i, b in enumerate(self.bodies) if i != self.moving)
+
+    @property
+    def needs_collision(self) -> bool:
+        return bool(self.effects & _NEEDS_COLLISION)
+
+    @property
+    def needs_volume(self) -> bool:
+        return bool(self.effects & _NEEDS_VOLUME)
+
+    @property
+    def static_field(self) -> StaticField:
+        """The merged field of the static bodies (built on first use, only if needed)."""
+        if not (self.needs_collision or self.needs_volume):
+            raise ValueError(f"scene {self.name!r} has no effect that needs a static field")
+        if "field" not in self._cache:
+            st = self.static_bodies
+            self._cache["field"] = StaticField([b.solid for b in st], [b.pose for b in st])
+        return self._cache["field"]
+
+    def collision_arguments(self) -> tuple:
+        """Flat arrays of the yes/no test, or empty stand-ins if the scene needs none."""
+        if not self.needs_collision:
+            return _NO_COLLISION
+        return collision_arguments(self.moving_body, self.static_field)
+
+    def overlap_arguments(self, coarse: bool = False) -> tuple:
+        """Flat arrays of the overlap volume (at 2h if ``coarse``)."""
+        if not self.needs_volume:
+            raise ValueError(f"scene {self.name!r} declares no effect that uses overlap volumes")
+        if coarse:
+            return overlap_arguments(self.moving_body.coarse, self.static_field.coarse)
+        return overlap_arguments(self.moving_body, self.static_field)
+
+
+def _no_collision() -> tuple:
+    z3 = np.zeros((0, 3))
+    z1 = np.zeros(0)
+    start = np.zeros(1, dtype=np.int64)
+    cells = np.zeros((1, 1, 1), dtype=np.uint8)
+    grid = np.zeros((1, 1, 1))
+    one = np.ones(3)
+    return (z3, start, z3, z1, start, z3, z1, cells, grid, one, one, z3, cells, one, one)
+
+
+_NO_COLLISION = _no_collision()

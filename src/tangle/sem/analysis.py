@@ -1,0 +1,123 @@
+"""Whole-stack analyses used by the workflow: branches and coordination numbers of one stack, the
+branches rendered in Figure 2b, and quality against synthetic ground truth (Figure 2 note and the
+``segmentation`` accuracy panel)."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from tangle.sem.bonds import BondModel
+from tangle.sem.branches import (
+    BranchGeometry,
+    BranchGeometryParams,
+    branch_geometries,
+    branch_table,
+    coordination,
+    penetration_matrix,
+)
+from tangle.sem.chain import ChainParams, ChainResult, run_chain
+from tangle.sem.quality import bond_scores, cell_scores, match_cells, partition_scores
+from tangle.sem.synthetic import SyntheticStack
+
+
+@dataclass
+class StackAnalysis:
+    """Chain result, geometry of the kept branches, and the per-branch table (with ``z``)."""
+
+    chain: ChainResult
+    geoms: list[BranchGeometry]
+    table: pd.DataFrame
+
+
+def analyse(image: np.ndarray, voxel_um, model: BondModel, chain: ChainParams,
+            geometry: BranchGeometryParams, seed: int = 0) -> StackAnalysis:
+    """Cells, bonds, branches, branch geometry and coordination numbers of one stack."""
+    result = run_chain(image, voxel_um, model, chain, seed)
+    cells_per_branch = np.bincount(result.branch, minlength=int(result.branch.max()) + 1)
+    geoms = branch_geometries(result.branch_labels, cells_per_branch, voxel_um, geometry)
+    if len(geoms) < 2:
+        raise ValueError(f"only {len(geoms)} branch(es) with >= {geometry.min_branch_cells} cells "
+                         "found: coordination numbers need at least two")
+    z = coordination(geoms, geometry.penetration_tol_um)
+    return StackAnalysis(result, geoms, branch_table(geoms, z))
+
+
+def true_branch_analysis(stack: SyntheticStack, geometry: BranchGeometryParams):
+    """Geometry and coordination numbers of the ground-truth branches of a synthetic stack."""
+    lut = np.zeros(int(stack.cells.label.max()) + 1, dtype=np.int32)
+    lut[stack.cells.label.to_numpy()] = stack.cells.branch.to_numpy() + 1
+    cells_per_branch = np.bincount(stack.cells.branch)
+    geoms = branch_geometries(lut[stack.labels], cells_per_branch, stack.voxel_um, geometry)
+    return geoms, coordination(geoms, geometry.penetration_tol_um)
+
+
+def entangled_selection(geoms: list[BranchGeometry], tol_um: float) -> pd.DataFrame:
+    """The branches of Figure 2b: a target and a partner entering each other's hulls (the pair with
+    most cells), and a third entering the hull of, and being entered by, both where one exists
+    (else by the target). Columns ``branch``, ``role`` (target, partner, third)."""
+    p = penetration_matrix(geoms, tol_um)
+    mutual = p & p.T
+    cells = np.array([g.cells for g in geoms])
+    if not mutual.any():
+        raise ValueError("no two branches enter each other's convex hulls: nothing to render")
+    score = np.where(mutual, cells[:, None] + cells[None, :], -1)
+    i, j = np.unravel_index(int(np.argmax(score)), score.shape)
+    rows = [(geoms[i].branch, "target"), (geoms[j].branch, "partner")]
+    both = mutual[i] & mutual[j]
+    either = mutual[i].copy()
+    for cand in (both, either):
+        cand = cand.copy()
+        cand[[i, j]] = False
+        if cand.any():
+            k = int(np.argmax(np.where(cand, cells, -1)))
+            rows.append((geoms[k].branch, "third"))
+            break
+    return pd.DataFrame(rows, columns=["branch", "role"])
+
+
+def coordination_summary(z: np.ndarray) -> dict:
+    """Count, mean, sample sd, and shares with z >= 1 and z >= 2."""
+    z = np.asarray(z, dtype=np.float64)
+    return {"branches": int(z.size), "mean_z": float(z.mean()),
+            "sd_z": float(z.std(ddof=1)) if z.size > 1 else float("nan"),
+            "share_z1": float(np.mean(z >= 1)), "share_z2": float(np.mean(z >= 2))}
+
+
+def evaluate(stack: SyntheticStack, model: BondModel, chain: ChainParams,
+             geometry: BranchGeometryParams) -> dict:
+    """Quality of the chain on one synthetic stack: cells, bonds, partition, coordination
+    (recovered z of the predicted branch holding most of each true branch's cells), wall time."""
+    t0 = time.perf_counter()
+    found = analyse(stack.image, stack.voxel_um, model, chain, geometry)
+    seconds = time.perf_counter() - t0
+    res = found.chain
+    match = match_cells(stack.labels, res.labels)
+    min_vox = int(np.ceil(chain.segment.min_cell_volume_um3 / float(np.prod(stack.voxel_um))))
+    row = {"seconds": seconds, "voxels": int(stack.image.size), "voxel_um": float(stack.voxel_um[0])}
+    row.update(cell_scores(stack.labels, res.labels, min_vox))
+    row.update(bond_scores(res.bonds, match, stack.bonds))
+    row.update(partition_scores(stack.cells, match, res.branch))
+    true_geoms, true_z = true_branch_analysis(stack, geometry)
+    pred_z = dict(zip(found.table.branch, found.table.z, strict=True))
+    good = match[match.iou > 0.5]
+    pred_branch_of = dict(zip(good.true_label, res.branch[good.label.to_numpy() - 1], strict=True))
+    diffs = []
+    for g, zt in zip(true_geoms, true_z, strict=True):
+        labels = stack.cells.label[stack.cells.branch == g.branch]
+        hits = [pred_branch_of[lab] for lab in labels if lab in pred_branch_of]
+        if not hits:
+            diffs.append(np.inf)
+            continue
+        pb = int(np.bincount(hits).argmax())
+        diffs.append(abs(pred_z[pb] - zt) if pb in pred_z else np.inf)
+    diffs = np.asarray(diffs, dtype=np.float64)
+    row.update({"z_true_mean": float(np.mean(true_z)), "z_pred_mean": float(found.table.z.mean()),
+                "z_within_one_share": float(np.mean(diffs <= 1)),
+                "branches_analysed_true": len(true_geoms),
+                "branches_analysed_pred": len(found.geoms),
+                "partition_exact": bool(row["branches_exact_share"] == 1.0)})
+    return row

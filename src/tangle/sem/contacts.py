@@ -1,0 +1,133 @@
+"""Contacts between segmented cells and the features that tell a mother-daughter neck from a chance
+contact: cell shape (centroid, long axis, half-length from second moments), interface size,
+brightness and resin gap, and where the interface sits on each cell (pole or flank).
+
+Cells are grown by ``reach_um`` before adjacency is taken, so cells parted by a thin resin gap (a
+fracture) are still candidates; the gap shows as interface voxels that were resin.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from skimage.segmentation import expand_labels
+
+PAIR_FEATURES = ("sqrt_area_um", "sqrt_direct_um", "brightness", "direct_brightness", "gap_share",
+                 "pole_align_max", "pole_align_min", "mother_pole_of_max")
+DIRECTION_FEATURES = ("d_child_pole", "d_child_align", "log_volume_ratio")
+
+
+def cell_shapes(labels: np.ndarray, voxel_um: np.ndarray) -> pd.DataFrame:
+    """Per label (1..n): voxel count, volume (um^3), centroid (um), unit long axis and half-length
+    (um, sqrt(5 * largest variance), exact for a solid spheroid)."""
+    n = int(labels.max())
+    lab = labels.ravel()
+    counts = np.bincount(lab, minlength=n + 1).astype(np.float64)
+    safe = np.maximum(counts, 1.0)
+    coords = []
+    for ax in range(3):
+        shape = [1, 1, 1]
+        shape[ax] = labels.shape[ax]
+        c = (np.arange(labels.shape[ax], dtype=np.float64) * voxel_um[ax]).reshape(shape)
+        coords.append(np.broadcast_to(c, labels.shape).ravel())
+    mean = np.stack([np.bincount(lab, weights=c, minlength=n + 1) / safe for c in coords], 1)
+    cov = np.zeros((n + 1, 3, 3))
+    for p in range(3):
+        for q in range(p, 3):
+            m = np.bincount(lab, weights=coords[p] * coords[q], minlength=n + 1) / safe
+            cov[:, p, q] = cov[:, q, p] = m - mean[:, p] * mean[:, q]
+    w, v = np.linalg.eigh(cov[1:])
+    axis = v[:, :, 2]
+    return pd.DataFrame({
+        "label": np.arange(1, n + 1), "voxels": counts[1:].astype(np.int64),
+        "volume_um3": counts[1:] * float(np.prod(voxel_um)),
+        "z_um": mean[1:, 0], "y_um": mean[1:, 1], "x_um": mean[1:, 2],
+        "axis_z": axis[:, 0], "axis_y": axis[:, 1], "axis_x": axis[:, 2],
+        "half_length_um": np.sqrt(5.0 * np.maximum(w[:, 2], 0.0)),
+        "half_width_um": np.sqrt(5.0 * np.maximum(w[:, 1], 0.0)),
+    })
+
+
+def contacts(labels: np.ndarray, smooth: np.ndarray, wall_level: float, voxel_um,
+             reach_um: float = 0.75) -> pd.DataFrame:
+    """Undirected contacts (``a < b``) between labels within ``2 * reach_um`` of each other.
+
+    Columns: ``faces`` (interface voxel faces), ``area_um2``, ``brightness`` (mean smoothed
+    intensity of the interface voxels over ``wall_level``), ``gap_share`` (share of interface
+    voxels that were resin before growing), contact centroid (um), and ``direct_area_um2``,
+    ``direct_brightness`` over the faces where the cells touch without resin between.
+    """
+    voxel = np.asarray(voxel_um, dtype=np.float64)
+    grown = expand_labels(labels, distance=reach_um / float(voxel.min()))
+    parts = []
+    for ax in range(3):
+        lo = [slice(None)] * 3
+        hi = [slice(None)] * 3
+        lo[ax] = slice(0, -1)
+        hi[ax] = slice(1, None)
+        a = grown[tuple(lo)]
+        b = grown[tuple(hi)]
+        m = (a > 0) & (b > 0) & (a != b)
+        if not m.any():
+            continue
+        idx = np.argwhere(m)
+        la, lb = a[m], b[m]
+        gap = ((labels[tuple(lo)][m] == 0) | (labels[tuple(hi)][m] == 0)).astype(np.float64)
+        bright = 0.5 * (smooth[tuple(lo)][m] + smooth[tuple(hi)][m])
+        pos = (idx + 0.5 * np.eye(3)[ax]) * voxel
+        face = float(np.prod(voxel) / voxel[ax])
+        parts.append(pd.DataFrame({
+            "a": np.minimum(la, lb), "b": np.maximum(la, lb), "face_um2": face,
+            "bright": bright, "gap": gap, "z": pos[:, 0], "y": pos[:, 1], "x": pos[:, 2]}))
+    if not parts:
+        return pd.DataFrame(columns=["a", "b", "faces", "area_um2", "brightness", "gap_share",
+                                     "z_um", "y_um", "x_um", "direct_area_um2",
+                                     "direct_brightness"], dtype=np.float64)
+    df = pd.concat(parts, ignore_index=True)
+    g = df.groupby(["a", "b"], sort=True)
+    direct = df[df.gap == 0].groupby(["a", "b"], sort=True)
+    out = pd.DataFrame({
+        "faces": g.size(), "area_um2": g["face_um2"].sum(),
+        "brightness": g["bright"].mean() / wall_level, "gap_share": g["gap"].mean(),
+        "z_um": g["z"].mean(), "y_um": g["y"].mean(), "x_um": g["x"].mean()})
+    out["direct_area_um2"] = direct["face_um2"].sum().reindex(out.index, fill_value=0.0)
+    out["direct_brightness"] = (direct["bright"].mean() / wall_level).reindex(out.index,
+                                                                                fill_value=0.0)
+    return out.reset_index()
+
+
+def _pole(cell: pd.DataFrame, p: np.ndarray):
+    """Axial offset of points p from each cell's centroid over its half-length (1 at a pole), and
+    |cos| between its long axis and the direction to p."""
+    off = p - cell[["z_um", "y_um", "x_um"]].to_numpy()
+    axial = np.abs(np.einsum("ij,ij->i", off, cell[["axis_z", "axis_y", "axis_x"]].to_numpy()))
+    dist = np.maximum(np.linalg.norm(off, axis=1), 1e-9)
+    return axial / np.maximum(cell["half_length_um"].to_numpy(), 1e-9), axial / dist
+
+
+def pair_features(contact_table: pd.DataFrame, shapes: pd.DataFrame) -> pd.DataFrame:
+    """Contacts with :data:`PAIR_FEATURES` (symmetric in the two cells) and
+    :data:`DIRECTION_FEATURES` (differences "b as child" minus "a as child", so positive values
+    say a is the mother).
+
+    A daughter meets its mother at its own pole along its long axis (``child_pole`` near 1,
+    ``child_align`` near 1); ``pole_align`` is their product for either cell as the child.
+    """
+    s = shapes.set_index("label")
+    a = s.loc[contact_table["a"].to_numpy()]
+    b = s.loc[contact_table["b"].to_numpy()]
+    p = contact_table[["z_um", "y_um", "x_um"]].to_numpy(dtype=np.float64)
+    pole_a, align_a = _pole(a, p)
+    pole_b, align_b = _pole(b, p)
+    pa_a, pa_b = pole_a * align_a, pole_b * align_b
+    out = contact_table.copy()
+    out["sqrt_area_um"] = np.sqrt(out["area_um2"].to_numpy(dtype=np.float64))
+    out["sqrt_direct_um"] = np.sqrt(out["direct_area_um2"].to_numpy(dtype=np.float64))
+    out["pole_align_max"] = np.maximum(pa_a, pa_b)
+    out["pole_align_min"] = np.minimum(pa_a, pa_b)
+    out["mother_pole_of_max"] = np.where(pa_b >= pa_a, pole_a, pole_b)
+    out["d_child_pole"] = pole_b - pole_a
+    out["d_child_align"] = align_b - align_a
+    out["log_volume_ratio"] = np.log(np.maximum(b["volume_um3"].to_numpy(), 1e-9)
+                                     / np.maximum(a["volume_um3"].to_numpy(), 1e-9))
+    return out

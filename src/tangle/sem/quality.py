@@ -1,0 +1,123 @@
+"""Quality of a recovered stack against synthetic ground truth: cells (adapted Rand error,
+variation of information, AP at IoU 0.5), bonds (precision, recall), branch partition (adjusted
+Rand index over cells, share of true branches recovered exactly) and coordination numbers."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from scipy import sparse
+from skimage.metrics import adapted_rand_error, variation_of_information
+
+
+def overlap_matrix(truth: np.ndarray, pred: np.ndarray) -> sparse.csr_matrix:
+    """Voxel counts of (true label, predicted label) pairs, label 0 included."""
+    t = truth.ravel().astype(np.int64)
+    p = pred.ravel().astype(np.int64)
+    return sparse.coo_matrix((np.ones(t.size, dtype=np.int64), (t, p)),
+                             shape=(int(t.max()) + 1, int(p.max()) + 1)).tocsr()
+
+
+def match_cells(truth: np.ndarray, pred: np.ndarray) -> pd.DataFrame:
+    """For every predicted label its best true label (most shared voxels) and their IoU."""
+    c = overlap_matrix(truth, pred).tocsc()
+    t_size = np.asarray(c.sum(axis=1)).ravel()
+    p_size = np.asarray(c.sum(axis=0)).ravel()
+    rows = []
+    for p in range(1, c.shape[1]):
+        col = c.getcol(p).tocoo()
+        sel = col.row > 0
+        if not sel.any():
+            rows.append((p, 0, 0.0))
+            continue
+        k = np.argmax(col.data[sel])
+        t, inter = int(col.row[sel][k]), int(col.data[sel][k])
+        rows.append((p, t, inter / (t_size[t] + p_size[p] - inter)))
+    return pd.DataFrame(rows, columns=["label", "true_label", "iou"])
+
+
+def average_precision(truth: np.ndarray, pred: np.ndarray, min_true_voxels: int, iou: float = 0.5):
+    """TP / (TP + FP + FN) at the IoU threshold (one-to-one for IoU > 0.5); true cells smaller
+    than ``min_true_voxels`` (slivers at the block faces) and predictions matching only them are
+    left out."""
+    m = match_cells(truth, pred)
+    t_size = np.bincount(truth.ravel())
+    big = np.flatnonzero(t_size >= min_true_voxels)
+    big = big[big > 0]
+    tp = int(((m.iou > iou) & np.isin(m.true_label, big)).sum())
+    fp = int(((m.iou <= iou) & (np.isin(m.true_label, big) | (m.true_label == 0))).sum())
+    fn = int(big.size - tp)
+    return tp / max(tp + fp + fn, 1), tp, fp, fn
+
+
+def cell_scores(truth: np.ndarray, pred: np.ndarray, min_true_voxels: int) -> dict:
+    are, _, _ = adapted_rand_error(truth, pred)
+    split, merge = variation_of_information(truth, pred)
+    ap, tp, fp, fn = average_precision(truth, pred, min_true_voxels)
+    return {"adapted_rand_error": float(are), "vi_split": float(split), "vi_merge": float(merge),
+            "vi": float(split + merge), "ap50": ap, "cells_tp": tp, "cells_fp": fp, "cells_fn": fn}
+
+
+def pair_truth(pairs: pd.DataFrame, match: pd.DataFrame, true_bonds: pd.DataFrame):
+    """Per contact (labels a, b): whether it maps onto an intact true bond, and whether a is the
+    mother (true labels are cell index + 1)."""
+    to_true = dict(zip(match.label, match.true_label, strict=True))
+    intact = true_bonds[~true_bonds.broken.astype(bool)]
+    bond_set = set(zip(intact.mother + 1, intact.daughter + 1, strict=True))
+    ta = np.array([to_true.get(a, 0) for a in pairs.a], dtype=np.int64)
+    tb = np.array([to_true.get(b, 0) for b in pairs.b], dtype=np.int64)
+    a_mother = np.array([(x, y) in bond_set for x, y in zip(ta, tb, strict=True)], dtype=bool)
+    b_mother = np.array([(y, x) in bond_set for x, y in zip(ta, tb, strict=True)], dtype=bool)
+    return a_mother | b_mother, a_mother
+
+
+def bond_scores(pred_bonds: pd.DataFrame, match: pd.DataFrame, true_bonds: pd.DataFrame) -> dict:
+    """Undirected precision and recall of predicted bonds against intact true bonds."""
+    to_true = dict(zip(match.label, match.true_label, strict=True))
+    pred = {frozenset((to_true.get(m, 0), to_true.get(c, 0)))
+            for m, c in zip(pred_bonds.mother, pred_bonds.child, strict=True)}
+    intact = true_bonds[~true_bonds.broken.astype(bool)]
+    true = {frozenset((m + 1, d + 1)) for m, d in zip(intact.mother, intact.daughter, strict=True)}
+    tp = len(pred & true)
+    return {"bond_precision": tp / max(len(pred), 1), "bond_recall": tp / max(len(true), 1),
+            "bonds_true": len(true), "bonds_pred": len(pred)}
+
+
+def adjusted_rand_index(a: np.ndarray, b: np.ndarray) -> float:
+    """Adjusted Rand index of two partitions given as one integer label per item."""
+    a = np.unique(np.asarray(a), return_inverse=True)[1]
+    b = np.unique(np.asarray(b), return_inverse=True)[1]
+    n = a.size
+    if n < 2:
+        return 1.0
+    c = sparse.coo_matrix((np.ones(n), (a, b))).toarray()
+
+    def pairs(x):
+        return float(np.sum(x * (x - 1) / 2.0))
+
+    sum_ij, sum_a, sum_b = pairs(c), pairs(c.sum(1)), pairs(c.sum(0))
+    expected = sum_a * sum_b / (n * (n - 1) / 2.0)
+    top = 0.5 * (sum_a + sum_b) - expected
+    return 1.0 if top == 0 else (sum_ij - expected) / top
+
+
+def partition_scores(true_cells: pd.DataFrame, match: pd.DataFrame, pred_branch: np.ndarray) -> dict:
+    """Branch partition over true cells that a predicted cell recovers (IoU > 0.5): ARI, and the
+    share of true branches whose cells form exactly one predicted branch."""
+    good = match[match.iou > 0.5]
+    pred_of = dict(zip(good.true_label, pred_branch[good.label.to_numpy() - 1], strict=True))
+    tc = true_cells[true_cells.label.isin(pred_of.keys())]
+    t_branch = tc.branch.to_numpy()
+    p_branch = np.array([pred_of[lab] for lab in tc.label])
+    exact = 0
+    true_branches = true_cells.groupby("branch").label.apply(set)
+    pred_groups: dict[int, set] = {}
+    for lab, pb in pred_of.items():
+        pred_groups.setdefault(int(pb), set()).add(int(lab))
+    pred_sets = {frozenset(v) for v in pred_groups.values()}
+    for labels in true_branches:
+        if frozenset(labels) in pred_sets:
+            exact += 1
+    return {"ari": adjusted_rand_index(t_branch, p_branch) if len(tc) else float("nan"),
+            "branches_true": int(len(true_branches)), "branches_pred": int(len(pred_sets)),
+            "branches_exact_share": exact / max(len(true_branches), 1)}

@@ -1,0 +1,179 @@
+# workflow/rules/sem.smk: SEM stacks -> cells -> bonds -> branches -> coordination (Figure 2b, 2f)
+FIGURES.append("fig2")
+PAPER_ROWS.append("results/paper_rows/sem.csv")
+ACCURACY_TABLES.append("results/accuracy/sem.csv")
+
+SEM_SYNTHETIC = config["sem"]["input"] == "synthetic"
+SEM_STACK = "results/sem/synthetic/image.zarr" if SEM_SYNTHETIC else config["sem"]["input"]
+SEM_QUALITY = expand(
+    "results/sem/quality/stack_{replicate}.csv", replicate=range(config["sem"]["quality_stacks"])
+)
+
+
+rule sem_synthetic_stack:
+    output:
+        image=directory("results/sem/synthetic/image.zarr"),
+        labels=directory("results/sem/synthetic/true_labels.zarr"),
+        cells="results/sem/synthetic/true_cells.csv",
+        bonds="results/sem/synthetic/true_bonds.csv",
+    log:
+        log_path("sem_synthetic_stack"),
+    benchmark:
+        benchmark_path("sem_synthetic_stack")
+    threads: 2
+    resources:
+        mem_mb=4000,
+        runtime=20,
+    params:
+        sem=config["sem"],
+    message:
+        "Growing and rendering the default synthetic SEM stack ({params.sem[side_um]} um cube)"
+    script:
+        "../scripts/sem_synthetic_stack.py"
+
+
+rule sem_calibrate:
+    input:
+        stack=SEM_STACK,
+    output:
+        model="results/sem/bond_model.json",
+    log:
+        log_path("sem_calibrate"),
+    benchmark:
+        benchmark_path("sem_calibrate")
+    threads: 2
+    resources:
+        mem_mb=4000,
+        runtime=30,
+    params:
+        sem=config["sem"],
+    message:
+        "Calibrating the bond model on {params.sem[calibration_stacks]} synthetic stacks"
+    script:
+        "../scripts/sem_calibrate.py"
+
+
+rule sem_branches:
+    input:
+        stack=SEM_STACK,
+        model=rules.sem_calibrate.output.model,
+    output:
+        cells="results/sem/cells.csv",
+        bonds="results/sem/bonds.csv",
+        branches="results/sem/branches.csv",
+        meshes=directory("results/sem/meshes"),
+        coordination="results/figures/fig2/panel_f_coordination.csv",
+        selection="results/figures/fig2/panel_b_branches.csv",
+    log:
+        log_path("sem_branches"),
+    benchmark:
+        benchmark_path("sem_branches")
+    threads: 2
+    resources:
+        mem_mb=8000,
+        runtime=60,
+    params:
+        sem=config["sem"],
+    message:
+        "Cells, bonds, branches, meshes and coordination numbers of {input.stack}"
+    script:
+        "../scripts/sem_branches.py"
+
+
+rule sem_quality_stack:
+    input:
+        model=rules.sem_calibrate.output.model,
+    output:
+        table="results/sem/quality/stack_{replicate}.csv",
+    log:
+        log_path("sem_quality_stack", "replicate"),
+    benchmark:
+        benchmark_path("sem_quality_stack", "replicate")
+    wildcard_constraints:
+        replicate=r"\d+",
+    threads: 2
+    resources:
+        mem_mb=4000,
+        runtime=30,
+    params:
+        sem=config["sem"],
+    message:
+        "Scoring the SEM chain against ground truth on synthetic stack {wildcards.replicate}"
+    script:
+        "../scripts/sem_quality_stack.py"
+
+
+rule sem_quality:
+    input:
+        tables=SEM_QUALITY,
+    output:
+        table="results/sem/quality.csv",
+    log:
+        log_path("sem_quality"),
+    benchmark:
+        benchmark_path("sem_quality")
+    localrule: True
+    message:
+        "Collecting the SEM chain's quality on {params.n} synthetic stacks"
+    params:
+        n=config["sem"]["quality_stacks"],
+    script:
+        "../scripts/sem_quality.py"
+
+
+rule sem_accuracy:
+    output:
+        table="results/accuracy/sem.csv",
+    log:
+        log_path("sem_accuracy"),
+    benchmark:
+        benchmark_path("sem_accuracy")
+    threads: 2
+    resources:
+        mem_mb=4000,
+        runtime=60,
+    params:
+        sem=config["sem"],
+    message:
+        "Segmentation accuracy: branch partition quality and time against voxel size"
+    script:
+        "../scripts/sem_accuracy.py"
+
+
+rule sem_paper_rows:
+    input:
+        coordination=rules.sem_branches.output.coordination,
+    output:
+        table="results/paper_rows/sem.csv",
+    log:
+        log_path("sem_paper_rows"),
+    benchmark:
+        benchmark_path("sem_paper_rows")
+    localrule: True
+    params:
+        synthetic=SEM_SYNTHETIC,
+    message:
+        "Figure 2f rows for the paper comparison"
+    script:
+        "../scripts/sem_paper_rows.py"
+
+
+rule fig2:
+    input:
+        coordination=rules.sem_branches.output.coordination,
+        selection=rules.sem_branches.output.selection,
+        meshes=rules.sem_branches.output.meshes,
+        quality=rules.sem_quality.output.table,
+    output:
+        report(figure_outputs("fig2"), caption="../report/fig2.rst", category="Figure 2"),
+    log:
+        log_path("fig2"),
+    benchmark:
+        benchmark_path("fig2")
+    localrule: True
+    params:
+        synthetic=SEM_SYNTHETIC,
+    message:
+        "Drawing Figure 2 (panels b and f)"
+    script:
+        "../scripts/sem_fig2.py"

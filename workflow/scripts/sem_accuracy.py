@@ -1,0 +1,12 @@
+"""Segmentation accuracy panel: branch partition quality and time against voxel size."""
+
+from tangle import io
+from tangle.accuracy import accuracy_table
+from tangle.script import job
+from tangle.sem.jobs import accuracy_rows
+from tangle.sem.settings import SemSettings
+
+with job(snakemake) as ctx:  # noqa: F821 (injected by Snakemake)
+    settings = SemSettings.from_config(snakemake.params.sem)  # noqa: F821
+    table = accuracy_table(accuracy_rows(settings, ctx.seed))
+    io.write_csv(table, snakemake.output.table, ctx.provenance(settings))  # noqa: F821
