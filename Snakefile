@@ -14,8 +14,12 @@ report: "workflow/report/workflow.rst"
 
 include: "workflow/rules/common.smk"
 # area rules (each adds its figure targets, paper rows and accuracy tables to the registries)
+include: "workflow/rules/engine.smk"
+include: "workflow/rules/meanfield.smk"
 include: "workflow/rules/sem.smk"
 include: "workflow/rules/trees.smk"
+# areas built on other areas' rules come after them
+include: "workflow/rules/confinement.smk"
 include: "workflow/rules/paper.smk"
 include: "workflow/rules/accuracy.smk"
 

@@ -68,3 +68,68 @@ sem:
   alpha_um: 3.0
   penetration_tol_um: 0.25
   min_branch_cells: 5
+
+# radial mean-field model (Figure 4a, 4b; units and meaning in config/README.md ## meanfield)
+meanfield:
+  growth_rate: 1.0
+  diffusivity: 0.01
+  phi_s: 0.3
+  phi_max: 0.5
+  radius: 2.5
+  n_cells: 2500
+  dt_time_units: 0.01
+  seed_radius: 0.05
+  seed_density: 0.01
+  barrier_centre: 1.0
+  probe_offset: 0.05
+  threshold_fraction: 0.1
+  t_max_time_units: 200.0
+  min_cells_per_decay_length: 4.0
+  barrier_densities: [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.47, 0.49, 0.495, 0.499]
+  barrier_widths: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
+  centre_fraction: 0.99
+  push_radius: 5.0
+  push_n_cells: 2500
+  push_positions: 5
+  fig4a_barrier_seed_radius: 0.15
+  fig4a_barrier_seed_density: 0.25
+  fig4a_barrier_centre_fraction: 0.9
+  fig4a_t_max_time_units: 40.0
+  fig4a_snapshots: 9
+  divergence_densities: [0.45, 0.47, 0.49, 0.495, 0.499, 0.4995, 0.4999]
+  divergence_widths: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
+  divergence_width: 0.3
+  divergence_n_cells: 10000
+  divergence_t_max_time_units: 1000.0
+  accuracy_density: 0.49
+  accuracy_width: 0.3
+  accuracy_n_cells: [312, 625, 1250, 2500, 5000]
+  accuracy_dt_time_units: [0.08, 0.04, 0.02, 0.01, 0.005, 0.0025]
+  accuracy_reference_n_cells: 10000
+
+# Rigid-body engine accuracy study (overlap volume, yes/no collision); lengths in um.
+engine:
+  accuracy:
+    n_cells: 20
+    spacings_um: [0.6, 0.5, 0.4, 0.3, 0.2]
+    default_spacing_um: 0.4
+    n_poses: 12
+    reference_line_um: 0.01
+    target_overlap_um3: 60.0
+    gaps_um: [-0.4, -0.2, -0.1, 0.05, 0.1, 0.2, 0.4, 0.8, 1.2, 2.0, 3.0]
+    repeats: 20
+
+# Drag and agitation of segmented branches (Figure 2c-e, S1); lengths in um.
+confinement:
+  cell_length_um: 12.8
+  body_spacing_um: 0.4
+  drag_directions: 1000
+  drag_step_cell_lengths: 0.03
+  drag_max_cell_lengths: 1.3
+  contact_threshold_um3: 1.0
+  agitation_steps: 3000
+  agitation_replicates: 100
+  translation_um: 0.4
+  rotation_deg: 2.0
+  fit_fraction: 0.1
+  caged_replicates: 50

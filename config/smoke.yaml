@@ -28,3 +28,38 @@ sem:
   quality_stacks: 2
   accuracy_voxel_um: [0.5, 1.0]
   accuracy_side_um: 32.0
+meanfield:
+  n_cells: 400
+  dt_time_units: 0.02
+  barrier_densities: [0.0, 0.3, 0.45, 0.49]
+  barrier_widths: [0.2, 0.4]
+  t_max_time_units: 80.0
+  push_radius: 4.0
+  push_n_cells: 400
+  fig4a_t_max_time_units: 30.0
+  fig4a_snapshots: 5
+  divergence_densities: [0.45, 0.47, 0.49]
+  divergence_widths: [0.0, 0.2, 0.4, 0.6]
+  divergence_n_cells: 800
+  divergence_t_max_time_units: 200.0
+  accuracy_n_cells: [100, 200, 400]
+  accuracy_dt_time_units: [0.08, 0.04, 0.02]
+  accuracy_reference_n_cells: 800
+
+engine:
+  accuracy:
+    n_cells: 3
+    spacings_um: [0.8, 0.6]
+    default_spacing_um: 0.6
+    n_poses: 2
+    reference_line_um: 0.05
+    target_overlap_um3: 10.0
+    gaps_um: [-0.2, 0.3, 1.5]
+    repeats: 2
+
+confinement:
+  body_spacing_um: 0.6
+  drag_directions: 40
+  agitation_steps: 200
+  agitation_replicates: 4
+  caged_replicates: 2

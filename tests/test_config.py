@@ -3,10 +3,9 @@
 from dataclasses import dataclass
 
 import pytest
+from workflow_helpers import REPO
 
 from tangle.config import ConfigError, parameters_from, validate_config, validate_section
-
-from workflow_helpers import REPO
 
 SCHEMA = {
     "type": "object",

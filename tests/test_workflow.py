@@ -7,10 +7,9 @@ import re
 
 import pandas as pd
 import pytest
+from workflow_helpers import REPO, copy_workflow, snakemake
 
 from tangle.paper import REPORTED, VERDICTS
-
-from workflow_helpers import REPO, copy_workflow, snakemake
 
 pytestmark = pytest.mark.workflow
 

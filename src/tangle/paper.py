@@ -113,7 +113,18 @@ def comparison_table(rows_tables: list[pd.DataFrame]) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
+def _number(value):
+    """``value`` as a float when it is one (CSV round trips turn mixed columns into strings)."""
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    return value
+
+
 def _fmt(value, uncertainty) -> str:
+    value, uncertainty = _number(value), _number(uncertainty)
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return ""
     if isinstance(value, str):
@@ -194,7 +205,8 @@ REPORTED: tuple[Reported, ...] = (
     R("fig3_anneal_reject", "Methods", "share of overlap-increasing moves rejected at T=10", 0.64, None, ""),
     R("fig3f_monotone_B", "Fig 3f,g", "entanglement probability vs B for entangling geometries",
       "rises monotonically"),
-    R("fig3f_sweet_spot", "Fig 3f", "B=3 sweet spot", "sparser (larger Lambda), intermediate theta (120 deg)"),
+    R("fig3f_sweet_spot", "Fig 3f", "B=3 sweet spot",
+      "sparser (larger Lambda), intermediate theta (120 deg)"),
     R("fig3f_saturation", "Fig 3f,g", "probability at B=6", "saturates towards 1 for most geometries"),
     R("fig3f_dense", "Fig 3f", "very dense geometries", "never entangle"),
     R("figS3_die", "Fig S3", "'die' rule: grown pairs closer than pushed", "grown closer"),

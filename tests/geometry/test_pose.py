@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from numba import njit
 
 from tangle.geometry import kernels_pose as kp
 from tangle.geometry.directions import fibonacci_directions
@@ -15,12 +16,18 @@ def _rodrigues(axis, angle_rad):
     return np.eye(3) + np.sin(angle_rad) * k + (1 - np.cos(angle_rad)) * k @ k
 
 
+@njit
+def _compose_many(dq, n):
+    q = np.array([1.0, 0.0, 0.0, 0.0])
+    for _ in range(n):
+        q = kp.quat_normalize(kp.quat_multiply(dq, q))
+    return q
+
+
 def test_million_composed_rotations_stay_orthonormal():
-    q = np.array([1.0, 0, 0, 0])
     dq = kp.quat_from_axis_angle(np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8]),
                                  np.deg2rad(2.0))
-    for _ in range(1_000_000):
-        q = kp.quat_normalize(kp.quat_multiply(dq, q))
+    q = _compose_many(dq, 1_000_000)
     r = kp.quat_to_matrix(q)
     assert np.abs(r @ r.T - np.eye(3)).max() < 1e-12
     assert abs(np.linalg.det(r) - 1.0) < 1e-12

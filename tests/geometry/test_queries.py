@@ -168,3 +168,24 @@ def test_merged_static_bodies_add_up():
     assert overlap_volume(probe, f, p, extrapolate=False) == pytest.approx(
         overlap_volume(probe, single, p, extrapolate=False), rel=1e-12)
     assert overlap_volume(probe, f, p) == pytest.approx(sphere_lens_volume(1, 1, 1.5), rel=3e-2)
+
+
+@pytest.mark.parametrize("brick", [1, 2, 4, 8])
+def test_sample_groups_bound_their_points(brick):
+    from tangle.geometry.field import MovingSamples
+
+    s = MovingSamples.from_solid(SMALL.solid, SMALL.solid.occupancy > 0, brick_voxels=brick)
+    assert s.weights.sum() == pytest.approx(SMALL.volume, rel=1e-12)
+    for start, weight in ((s.brick_start, s.brick_weight), (s.chunk_start, s.chunk_weight),
+                          (s.super_start, s.super_weight)):
+        assert weight.sum() == pytest.approx(SMALL.volume, rel=1e-12)
+        assert start[0] == 0 and np.all(np.diff(start) > 0)
+    for b in range(len(s.brick_radius)):
+        p = s.points[s.brick_start[b]:s.brick_start[b + 1]]
+        assert np.linalg.norm(p - s.brick_centre[b], axis=1).max() <= s.brick_radius[b] + 1e-12
+    for c in range(len(s.chunk_radius)):
+        p = s.points[s.brick_start[s.chunk_start[c]]:s.brick_start[s.chunk_start[c + 1]]]
+        assert np.linalg.norm(p - s.chunk_centre[c], axis=1).max() <= s.chunk_radius[c] + 1e-12
+    assert s.super_start[-1] == len(s.chunk_radius) and s.chunk_start[-1] == len(s.brick_radius)
+    with pytest.raises(ValueError, match="brick_voxels"):
+        MovingSamples.from_solid(SMALL.solid, SMALL.solid.occupancy > 0, brick_voxels=3)

@@ -5,6 +5,8 @@ import warnings
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from tangle.meanfield import (
     BoundError,
@@ -157,3 +159,23 @@ def test_invalid_states_are_rejected(rho0, static, match):
     disc = Discretisation(radius=1.0, n_cells=10)
     with pytest.raises(ValueError, match=match):
         integrate(MODEL, disc, rho0[None], 1.0, static=static)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    sigma0=st.floats(0.0, 0.5),
+    width_cells=st.floats(0.1, 20.0),
+    log_stiffness=st.floats(-2.0, 4.0),
+    dt=st.sampled_from([1e-3, 0.05, 1.0]),
+    cluster=st.floats(0.0, 0.3),
+)
+def test_any_barrier_and_step_keeps_the_bounds(sigma0, width_cells, log_stiffness, dt, cluster):
+    """Invariant: from any admissible state, every step keeps densities >= 0 and sums <= phi_max."""
+    disc = Discretisation(radius=1.0, n_cells=40, dt_time_units=dt, dt_min_time_units=1e-14)
+    grid = disc.grid
+    model = Model(growth_rate=10**log_stiffness * 0.01 / grid.h**2, diffusivity=0.01)
+    barrier = sigma0 * grid.shell_average(0.5, 0.5 + width_cells * grid.h)
+    rho0 = np.minimum(cluster * (grid.centres < 0.5), MODEL.phi_max - barrier)
+    rho0[0] = max(rho0[0], 1e-3)
+    sol = integrate(model, disc, rho0[None], 3 * dt, static=barrier)
+    assert_bounded(sol.rho, barrier)

@@ -59,35 +59,52 @@ def random_state(rng, n_fields, n, phi_max=0.5):
     return rho, static
 
 
+def fused_step(rho, static, k, d0, phi_s, phi_max, dt, grid):
+    n = grid.n_cells
+    num, den, gain = np.empty(n), np.empty(n), np.empty(n)
+    _kernels.logistic_factors(static, k, phi_s, dt / 2, num, den, gain)
+    w_lo, w_hi = grid.laplacian_weights
+    out = rho.copy()
+    ok = _kernels.strang_step(out, np.empty_like(rho), static, num, den, gain, d0, phi_max, dt,
+                              w_lo, w_hi, np.empty(n))
+    return ok, out
+
+
 @pytest.mark.parametrize("n_fields", [1, 3])
-def test_logistic_step_matches_reference(n_fields):
+def test_step_without_diffusion_is_the_exact_logistic_map(n_fields):
+    """D0 = 0: the two logistic half steps compose to the exact map over dt."""
     rng = np.random.default_rng(1)
+    grid = RadialGrid(1.0, 40)
     rho, static = random_state(rng, n_fields, 40)
     for dt in (1e-3, 0.3, 7.0, 1e3):
-        num, den, gain = np.empty(40), np.empty(40), np.empty(40)
-        _kernels.logistic_factors(static, 2.0, 0.3, dt, num, den, gain)
-        got = rho.copy()
-        _kernels.logistic_step(got, num, den, gain)
-        np.testing.assert_allclose(
-            got, logistic_reference(rho, static, 2.0, 0.3, dt), rtol=1e-12, atol=1e-300
-        )
+        ok, got = fused_step(rho, static, 2.0, 0.0, 0.3, 0.5, dt, grid)
+        assert ok
+        np.testing.assert_allclose(got, logistic_reference(rho, static, 2.0, 0.3, dt), rtol=1e-12,
+                                   atol=1e-300)
 
 
 @pytest.mark.parametrize("n_fields", [1, 2])
-def test_diffusion_step_matches_dense_solve(n_fields):
+def test_step_without_growth_is_the_dense_backward_euler_solve(n_fields):
     rng = np.random.default_rng(2)
     grid = RadialGrid(1.5, 30)
     rho, static = random_state(rng, n_fields, 30)
-    w_lo, w_hi = grid.laplacian_weights
+    rho *= 0.5  # room below phi_max, so no step is rejected
     for dt in (1e-4, 0.05, 10.0):
-        got = rho.copy()
-        _kernels.diffusion_step(
-            got, static, 0.7, 0.5, dt, w_lo, w_hi, np.empty(30), np.empty((2, 30))
-        )
-        np.testing.assert_allclose(
-            got, diffusion_reference(rho, static, 0.7, 0.5, dt, grid), rtol=1e-10, atol=1e-14
-        )
+        ok, got = fused_step(rho, static, 0.0, 0.7, 0.3, 0.5, dt, grid)
+        assert ok
+        np.testing.assert_allclose(got, diffusion_reference(rho, static, 0.7, 0.5, dt, grid),
+                                   rtol=1e-10, atol=1e-14)
         assert got.min() >= 0
+
+
+def test_step_that_would_break_phi_max_is_refused():
+    grid = RadialGrid(1.0, 20)
+    static = np.where(np.arange(20) == 10, 0.45, 0.0)
+    rho = np.where(np.arange(20) < 10, 0.3, 0.0)[None, :]
+    ok, _ = fused_step(rho, static, 1.0, 1.0, 0.3, 0.5, 5.0, grid)
+    assert not ok
+    ok, got = fused_step(rho, static, 1.0, 1.0, 0.3, 0.5, 1e-4, grid)
+    assert ok and (got.sum(axis=0) + static).max() <= 0.5
 
 
 def test_laplacian_weights_are_the_spherical_laplacian():

@@ -53,6 +53,7 @@ def test_spheroid_distance_first_order_near_surface(t, offset, aspect):
 
 def _reference_overlap(c1, u1, a1, b1, c2, u2, a2, b2, probe, shrink):
     """Plain numpy version of the symmetric probe test."""
+
     def pts(c, u, a, b):
         v, w = _frame(u)
         return c + shrink * (a * probe[:, :1] * u + b * probe[:, 1:2] * v + b * probe[:, 2:] * w)
@@ -63,8 +64,10 @@ def _reference_overlap(c1, u1, a1, b1, c2, u2, a2, b2, probe, shrink):
         r = np.linalg.norm(d - s[:, None] * u, axis=1)
         return (s / (a * shrink)) ** 2 + (r / (b * shrink)) ** 2 < 1.0
 
-    return bool(inside(pts(c1, u1, a1, b1), c2, u2, a2, b2).any()
-                or inside(pts(c2, u2, a2, b2), c1, u1, a1, b1).any())
+    return bool(
+        inside(pts(c1, u1, a1, b1), c2, u2, a2, b2).any()
+        or inside(pts(c2, u2, a2, b2), c1, u1, a1, b1).any()
+    )
 
 
 @given(st.integers(0, 10_000))
@@ -77,8 +80,9 @@ def test_overlap_kernel_matches_numpy(seed):
     u1, u2 = u1 / np.linalg.norm(u1), u2 / np.linalg.norm(u2)
     a1, a2 = rng.uniform(1.5, 4, 2)
     b1, b2 = a1 / rng.uniform(1, 3), a2 / rng.uniform(1, 3)
-    got = spheroid_overlaps(c1, u1, a1, b1, 1, c2[None], u2[None], np.array([a2]), np.array([b2]),
-                            1, -1, probe, 0.97)
+    got = spheroid_overlaps(
+        c1, u1, a1, b1, 1, c2[None], u2[None], np.array([a2]), np.array([b2]), 1, -1, probe, 0.97
+    )
     assert got == _reference_overlap(c1, u1, a1, b1, c2, u2, a2, b2, probe, 0.97)
 
 
@@ -99,10 +103,13 @@ def test_rasterise_matches_numpy_reference():
     b = np.array([1.0, 1.0, 0.8])
     origin, voxel, shape = np.array([0.1, 0.2, 0.3]), np.array([0.3, 0.25, 0.35]), (20, 26, 24)
     band = 0.8
-    lab1, d1, lab2, d2 = rasterise_nearest_two(centres, axes, a, b, origin, voxel,
-                                               np.array(shape), band)
-    grid = np.stack(np.meshgrid(*[origin[k] + voxel[k] * np.arange(shape[k]) for k in range(3)],
-                                indexing="ij"), -1).reshape(-1, 3)
+    lab1, d1, lab2, d2 = rasterise_nearest_two(
+        centres, axes, a, b, origin, voxel, np.array(shape), band
+    )
+    grid = np.stack(
+        np.meshgrid(*[origin[k] + voxel[k] * np.arange(shape[k]) for k in range(3)], indexing="ij"),
+        -1,
+    ).reshape(-1, 3)
     dist = np.empty((len(grid), 3))
     for i in range(3):
         d = grid - centres[i]

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 from scipy import ndimage
 
 from tangle.rng import generator
-from tangle.sem.cluster import ClusterParams, Cells, branch_of, fracture, grow
+from tangle.sem.cluster import Cells, ClusterParams, branch_of, fracture, grow
 from tangle.sem.render import RenderParams, render
 from tangle.sem.synthetic import SyntheticParams, generate, toy_params
 
@@ -35,17 +35,20 @@ def test_daughters_sit_on_their_mothers_along_the_normal(grown):
     rel = c.site[d] - c.centre[m]
     s = np.einsum("ij,ij->i", rel, c.axis[m])
     r = np.linalg.norm(rel - s[:, None] * c.axis[m], axis=1)
-    np.testing.assert_allclose((s / c.half_length[m]) ** 2 + (r / c.half_width[m]) ** 2, 1.0,
-                               atol=1e-9)
+    np.testing.assert_allclose(
+        (s / c.half_length[m]) ** 2 + (r / c.half_width[m]) ** 2, 1.0, atol=1e-9
+    )
     # the daughter's axis is the mother's outward surface normal there
     normal = s[:, None] / c.half_length[m, None] ** 2 * c.axis[m] + (
-        (rel - s[:, None] * c.axis[m]) / c.half_width[m, None] ** 2)
+        (rel - s[:, None] * c.axis[m]) / c.half_width[m, None] ** 2
+    )
     normal /= np.linalg.norm(normal, axis=1, keepdims=True)
     np.testing.assert_allclose(np.einsum("ij,ij->i", normal, c.axis[d]), 1.0, atol=1e-9)
     # and its proximal pole reaches neck_overlap_um into the mother
     pole = c.centre[d] - c.half_length[d, None] * c.axis[d]
-    np.testing.assert_allclose(np.linalg.norm(pole - c.site[d], axis=1), p.neck_overlap_um,
-                               atol=1e-9)
+    np.testing.assert_allclose(
+        np.linalg.norm(pole - c.site[d], axis=1), p.neck_overlap_um, atol=1e-9
+    )
 
 
 def test_budding_angles_and_scar_exclusion(grown):
@@ -57,16 +60,39 @@ def test_budding_angles_and_scar_exclusion(grown):
     polar = np.degrees(np.arccos(np.clip(s / c.half_length[m], -1, 1)))  # parametric angle
     first = np.array([np.flatnonzero(c.mother == mm)[0] == dd for dd, mm in zip(d, m, strict=True)])
     later = ~first
-    assert np.all((polar[later] > p.later_bud_polar_deg - 1e-6)
-                  & (polar[later] < p.later_bud_polar_deg + 1e-6))
-    near_pole = polar[first] <= p.first_bud_max_deg + 1e-6
-    assert 0.6 < near_pole.mean() <= 1.0  # 0.8 at the pole, the rest at 45 degrees
+    assert np.all(
+        (polar[later] > p.later_bud_polar_deg - 1e-6)
+        & (polar[later] < p.later_bud_polar_deg + 1e-6)
+    )
+    assert np.all(
+        (polar[first] <= p.first_bud_max_deg + 1e-6)
+        | (np.abs(polar[first] - p.later_bud_polar_deg) < 1e-6)
+    )
     d_ref = p.mean_diameter_um
     for mother in np.unique(m):
-        scars = np.vstack([c.site[mother:mother + 1], c.site[d[m == mother]]])
+        scars = np.vstack([c.site[mother : mother + 1], c.site[d[m == mother]]])
         excl = p.scar_exclusion_um * 2 * c.half_width[mother] / d_ref
         dist = np.linalg.norm(scars[:, None] - scars[None], axis=-1)
         assert np.all(dist[np.triu_indices(len(scars), 1)] >= excl - 1e-9)
+
+
+def test_first_buds_mostly_at_the_distal_pole():
+    """Sparse growth (little rejection): about first_bud_pole_prob = 0.8 of first buds at the
+    pole."""
+    p = ClusterParams()
+    shares = []
+    for seed in range(4):
+        c = grow(p, generator(seed, "sparse"), np.full(3, 200.0), 1, 40 * p.volume_um3)
+        d = np.flatnonzero(c.mother >= 0)
+        m = c.mother[d]
+        s = np.einsum("ij,ij->i", c.site[d] - c.centre[m], c.axis[m])
+        polar = np.degrees(np.arccos(np.clip(s / c.half_length[m], -1, 1)))
+        first = np.array(
+            [np.flatnonzero(c.mother == mm)[0] == dd for dd, mm in zip(d, m, strict=True)]
+        )
+        shares.extend(polar[first] <= p.first_bud_max_deg + 1e-6)
+    assert len(shares) >= 60
+    assert 0.6 < np.mean(shares) < 0.95
 
 
 def test_no_cell_overlaps_another_but_its_mother(grown):
@@ -80,15 +106,18 @@ def test_no_cell_overlaps_another_but_its_mother(grown):
         t = np.array([0.0, -u[2], u[1]]) if abs(u[0]) < 0.9 else np.array([u[2], 0.0, -u[0]])
         v = t / np.linalg.norm(t)
         w = np.cross(u, v)
-        pts = c.centre[i] + shrink * (c.half_length[i] * ball[:, :1] * u
-                                      + c.half_width[i] * (ball[:, 1:2] * v + ball[:, 2:] * w))
+        pts = c.centre[i] + shrink * (
+            c.half_length[i] * ball[:, :1] * u
+            + c.half_width[i] * (ball[:, 1:2] * v + ball[:, 2:] * w)
+        )
         for j in range(c.n):
             if j == i or c.mother[i] == j or c.mother[j] == i:
                 continue
             if np.linalg.norm(c.centre[i] - c.centre[j]) > c.half_length[i] + c.half_length[j]:
                 continue
-            assert not _inside(pts, c.centre[j], c.axis[j], shrink * c.half_length[j],
-                               shrink * c.half_width[j]).any(), (i, j)
+            assert not _inside(
+                pts, c.centre[j], c.axis[j], shrink * c.half_length[j], shrink * c.half_width[j]
+            ).any(), (i, j)
 
 
 def _tree(n, rng):
@@ -144,10 +173,25 @@ def test_fracture_gap_separates_broken_neighbours():
     site = c[0] + a[0] * u[0]
     c[1] = site + (a[1] - 0.5) * u[1]
     for broken, gap in ((False, 0.0), (True, 1.0)):
-        cells = Cells(c.copy(), u, a, b, np.array([-1, 0]), np.vstack([c[0] - a[0] * u[0], site]),
-                      np.array([False, broken]), np.zeros(2, int))
-        _, labels = render(cells, np.array([0.0, gap]), np.full(3, 0.125), np.full(3, 0.25),
-                           (40, 40, 60), RenderParams(noise_sd=0, drift_sd=0), generator(0, "g"))
+        cells = Cells(
+            c.copy(),
+            u,
+            a,
+            b,
+            np.array([-1, 0]),
+            np.vstack([c[0] - a[0] * u[0], site]),
+            np.array([False, broken]),
+            np.zeros(2, int),
+        )
+        _, labels = render(
+            cells,
+            np.array([0.0, gap]),
+            np.full(3, 0.125),
+            np.full(3, 0.25),
+            (40, 40, 60),
+            RenderParams(noise_sd=0, drift_sd=0),
+            generator(0, "g"),
+        )
         touching = ndimage.binary_dilation(labels == 1) & (labels == 2)
         assert touching.any() != broken
 

@@ -242,3 +242,38 @@ def test_translated_tree_moves_rigidly():
     m = t.translated([1.0, -2.0, 0.5])
     assert isinstance(m, Tree)
     np.testing.assert_allclose(m.centre_of_mass() - t.centre_of_mass(), [1, -2, 0.5])
+
+
+@settings(max_examples=12, deadline=None)
+@given(st.floats(1.0, 3.0), st.floats(0.0, 180.0),
+       st.sampled_from(["deflect90", "die", "deflect45"]), st.floats(0.0, 1.0),
+       st.sampled_from([0, 7]), st.integers(0, 2**62))
+def test_kernel_equals_reference_random_params(lam, theta, rule, retreat, cap, seed):
+    p = GrowthParams(branch_length_diameters=lam, diameter_units=2.0, n_branchings=2,
+                     branching_angle_deg=theta, rule=rule, retreat_units=retreat, max_tips=cap)
+    wall = _wall(x0=4.5, half=15.0)
+    tree = grow_tree(p, [0.0, 0.1, 0.2], seed, PointObstacle(wall, p.contact_units))
+    ref = grow_reference(p, [0.0, 0.1, 0.2], seed, wall)
+    np.testing.assert_allclose(tree.centreline, ref[0], atol=1e-9)
+    np.testing.assert_array_equal(tree.generation, ref[2])
+
+
+def test_theta_180_daughters_antiparallel_and_orthogonal_to_parent():
+    p = GrowthParams(branch_length_diameters=2.0, diameter_units=2.0, n_branchings=1,
+                     branching_angle_deg=180.0)
+    tree = grow_tree(p, [0, 0, 0], 9)
+    g1 = tree.directions[tree.generation == 1][:12]
+    for k in range(6):
+        parent = np.eye(3)[k // 2] * (1 - 2 * (k % 2))
+        np.testing.assert_allclose(g1[k], -g1[6 + k], atol=1e-12)
+        assert abs(g1[k] @ parent) < 1e-12
+
+
+def test_zero_retreat_turns_in_place():
+    """With retreat 0 a rejected tip stays at its rejected proposal and turns orthogonally."""
+    p = GrowthParams(**SMALL, retreat_units=0.0)
+    wall = _wall(x0=4.0)
+    tree = grow_tree(p, [0, 0, 0], 3, PointObstacle(wall, p.contact_units))
+    ref = grow_reference(p, [0, 0, 0], 3, wall)
+    np.testing.assert_allclose(tree.centreline, ref[0], atol=1e-12)
+    assert tree.centreline[:, 0].max() < 4.0 - p.contact_units + 1.0 + 1e-9

@@ -113,10 +113,10 @@ rule sem_quality:
     benchmark:
         benchmark_path("sem_quality")
     localrule: True
-    message:
-        "Collecting the SEM chain's quality on {params.n} synthetic stacks"
     params:
         n=config["sem"]["quality_stacks"],
+    message:
+        "Collecting the SEM chain's quality on {params.n} synthetic stacks"
     script:
         "../scripts/sem_quality.py"
 

@@ -5,7 +5,9 @@ FIGURES.extend(["fig3", "figS3", "figS4"])
 PAPER_ROWS.append("results/paper_rows/trees.csv")
 ACCURACY_TABLES.append("results/accuracy/trees.csv")
 
-TREES_CELLS = phase_cells(config["trees"]["phase"]["lambdas"], config["trees"]["phase"]["thetas_deg"])
+TREES_CELLS = phase_cells(
+    config["trees"]["phase"]["lambdas"], config["trees"]["phase"]["thetas_deg"]
+)
 TREES_PUSH_BLOCKS = block_ids(config["trees"]["n_trajectories"], config["trees"]["block_size"])
 TREES_CONTROL_BLOCKS = block_ids(config["trees"]["n_grown"], config["trees"]["block_size"])
 

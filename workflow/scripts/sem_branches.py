@@ -13,6 +13,7 @@ with job(snakemake) as ctx:  # noqa: F821 (injected by Snakemake)
     out = snakemake.output  # noqa: F821
     tables = branches_step(settings, ctx.seed, stack, model, out.meshes)
     prov = ctx.provenance(settings, voxel_um=stack.voxel_um.tolist(), stack=stack.source)
-    for table, path in zip(tables, (out.cells, out.bonds, out.branches, out.coordination,
-                                    out.selection), strict=True):
+    for table, path in zip(
+        tables, (out.cells, out.bonds, out.branches, out.coordination, out.selection), strict=True
+    ):
         io.write_csv(table, path, prov)

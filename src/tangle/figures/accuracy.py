@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pandas as pd
+from matplotlib.ticker import NullFormatter
 
 from tangle.accuracy import check_table
 from tangle.figures.style import plt, suptitle
@@ -31,14 +32,15 @@ def draw(tables: list[pd.DataFrame]):
                 ax.annotate(f"{r.knob_value:g}", (r.cost, r.error), textcoords="offset points",
                             xytext=(3, 3), fontsize=6, color=color)
             default = ok[ok["is_default"].astype(bool)]
-            ax.plot(default["cost"], default["error"], "*", color=color, ms=14, mec="k",
-                    label=f"default ({knob})" if len(default) else None)
-            failed = curve[~np.isfinite(curve["error"])]
-            for r in failed.itertuples():
+            ax.plot(default["cost"], default["error"], "*", color=color, ms=14, mec="k")
+            for r in curve[~np.isfinite(curve["error"])].itertuples():
                 ax.axvline(r.cost, color=color, ls=":", lw=0.8)
+        ax.plot([], [], "*", color="w", mec="k", ms=12, label="default setting")
         ax.set_xscale("log")
         if (group["error"] > 0).any():
             ax.set_yscale("log")
+        for axis in (ax.xaxis, ax.yaxis):
+            axis.set_minor_formatter(NullFormatter())
         ax.set_xlabel(group["cost_label"].iloc[0])
         ax.set_ylabel(group["error_label"].iloc[0])
         ax.set_title(panel)

@@ -36,8 +36,9 @@ def render_branches(ax, meshes: list[trimesh.Trimesh], colours, title: str) -> N
     for mesh, colour in zip(meshes, colours, strict=True):
         shade = 0.55 + 0.45 * np.abs(mesh.face_normals @ light)
         rgb = np.array(plt.matplotlib.colors.to_rgb(colour))
-        coll = Poly3DCollection(mesh.vertices[mesh.faces], facecolors=shade[:, None] * rgb,
-                                linewidths=0)
+        coll = Poly3DCollection(
+            mesh.vertices[mesh.faces], facecolors=shade[:, None] * rgb, linewidths=0
+        )
         ax.add_collection3d(coll)
     centre, half = 0.5 * (lo + hi), 0.5 * float(np.max(hi - lo))
     ax.set_xlim(centre[0] - half, centre[0] + half)
@@ -51,8 +52,13 @@ def render_branches(ax, meshes: list[trimesh.Trimesh], colours, title: str) -> N
     ax.set_title(title)
 
 
-def draw(coordination: pd.DataFrame, selection: pd.DataFrame, meshes: Path,
-         quality: pd.DataFrame, synthetic: bool) -> plt.Figure:
+def draw(
+    coordination: pd.DataFrame,
+    selection: pd.DataFrame,
+    meshes: Path,
+    quality: pd.DataFrame,
+    synthetic: bool,
+) -> plt.Figure:
     """Panels b(i-iii) and f, plus the chain's measured quality on synthetic ground truth."""
     fig = plt.figure(figsize=(13, 8.5))
     gs = GridSpec(2, 3, figure=fig, height_ratios=[1.15, 1.0], hspace=0.3, wspace=0.25)
@@ -64,23 +70,36 @@ def draw(coordination: pd.DataFrame, selection: pd.DataFrame, meshes: Path,
         colours = [ROLE_COLOURS[r] for r in ("target", "partner", "third")][: len(branches)]
         render_branches(ax, [_mesh(meshes, b) for b in branches], colours, title)
         if k == 0:
-            panel_label(ax, "b")
+            ax.text2D(-0.05, 1.02, "b", transform=ax.transAxes, fontsize=12, fontweight="bold")
     ax = fig.add_subplot(gs[0, 2], projection="3d")
     cmap = plt.get_cmap("tab20")
     all_b = coordination.branch.to_numpy()
     colours = ["0.6" if b == roles.get("target") else cmap(i % 20) for i, b in enumerate(all_b)]
-    render_branches(ax, [_mesh(meshes, b) for b in all_b], colours,
-                    f"(iii) all {len(all_b)} branches (colour = branch)")
+    render_branches(
+        ax,
+        [_mesh(meshes, b) for b in all_b],
+        colours,
+        f"(iii) all {len(all_b)} branches (colour = branch)",
+    )
 
     ax = fig.add_subplot(gs[1, 0:2])
     z = coordination.z.to_numpy()
     bins = np.arange(-0.5, max(int(z.max()), 10) + 1.5)
     ax.hist(z, bins=bins, color="tab:blue", edgecolor="white", label=f"tangle, {len(z)} branches")
     mean, sd = float(z.mean()), float(z.std(ddof=1)) if len(z) > 1 else float("nan")
-    ax.axvline(mean, color="k", lw=1.5,
-               label=f"mean z = {mean:.1f} ± {sd:.1f} (sd); z ≥ 2: {np.mean(z >= 2):.0%}")
-    ax.axvline(PAPER_MEAN_Z, color="tab:red", ls="--", lw=1.5,
-               label=f"paper: mean z = {PAPER_MEAN_Z} ± {PAPER_SD_Z}, z ≥ 2: {PAPER_SHARE_Z2:.0%}")
+    ax.axvline(
+        mean,
+        color="k",
+        lw=1.5,
+        label=f"mean z = {mean:.1f} ± {sd:.1f} (sd); z ≥ 2: {np.mean(z >= 2):.0%}",
+    )
+    ax.axvline(
+        PAPER_MEAN_Z,
+        color="tab:red",
+        ls="--",
+        lw=1.5,
+        label=f"paper: mean z = {PAPER_MEAN_Z} ± {PAPER_SD_Z}, z ≥ 2: {PAPER_SHARE_Z2:.0%}",
+    )
     ax.set_xlabel("coordination number z (other branches' convex hulls penetrated)")
     ax.set_ylabel("branches")
     ax.legend(loc="upper right")
@@ -90,15 +109,24 @@ def draw(coordination: pd.DataFrame, selection: pd.DataFrame, meshes: Path,
     ax.axis("off")
     q = quality
     lines = [f"chain vs ground truth, {len(q)} synthetic stacks", "(mean, min-max)", ""]
-    for col, name in (("ap50", "cells AP@0.5"), ("adapted_rand_error", "cells adapted Rand err."),
-                      ("bond_precision", "bond precision"), ("bond_recall", "bond recall"),
-                      ("ari", "branch partition ARI"), ("branches_exact_share", "branches exact"),
-                      ("z_within_one_share", "branches with |dz| <= 1")):
+    for col, name in (
+        ("ap50", "cells AP@0.5"),
+        ("adapted_rand_error", "cells adapted Rand err."),
+        ("bond_precision", "bond precision"),
+        ("bond_recall", "bond recall"),
+        ("ari", "branch partition ARI"),
+        ("branches_exact_share", "branches exact"),
+        ("z_within_one_share", "branches with |dz| <= 1"),
+    ):
         lines.append(f"{name}: {q[col].mean():.2f} ({q[col].min():.2f}-{q[col].max():.2f})")
     exact = int(q.partition_exact.astype(bool).sum())
     lines.append(f"stacks with exact partition: {exact} of {len(q)}")
-    ax.text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=8,
-            transform=ax.transAxes)
-    suptitle(fig, "Figure 2b, f: entangled branches of an SEM stack and their coordination numbers",
-             synthetic=synthetic)
+    ax.text(
+        0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=8, transform=ax.transAxes
+    )
+    suptitle(
+        fig,
+        "Figure 2b, f: entangled branches of an SEM stack and their coordination numbers",
+        synthetic=synthetic,
+    )
     return fig

@@ -129,6 +129,7 @@ def _probability_vs_b(ax, phase: pd.DataFrame, chosen: pd.DataFrame):
                     yerr=[sub["probability"] - sub["ci_low"], sub["ci_high"] - sub["probability"]],
                     marker="o", ms=3, capsize=2, color=colour,
                     label=rf"$\Lambda$={g['lambda']:g}, $\theta$={g['theta_deg']:g}$^\circ$")
+    ax.set_xticks(sorted(phase["branchings"].unique()))
     ax.set_xlabel("B (branching events of the second tree)")
     ax.set_ylabel("P(entangled), 95% CI")
     ax.set_ylim(-0.03, 1.03)
@@ -146,12 +147,15 @@ def draw(points_b: pd.DataFrame, points_c: pd.DataFrame, distances: pd.DataFrame
     _schematic(ax)
     panel_label(ax, "a")
     ax = fig.add_subplot(top[1], projection="3d")
-    render_trees(ax, points_b, "pushed + jiggled pair\n(closest approach)")
+    render_trees(ax, points_b, "grown apart, pushed:\nfirst contact")
+    ax.legend(fontsize=5, loc="upper left", frameon=False, markerscale=6)
     _label(ax, "b")
     stages = [lab for lab in dict.fromkeys(points_c["label"]) if lab != "first tree"]
     for i, lab in enumerate(stages[:3]):
         ax = fig.add_subplot(top[2 + i], projection="3d")
         render_trees(ax, points_c, f"grown nearby:\n{lab}", labels=["first tree", lab])
+        if i == 0:
+            ax.legend(fontsize=5, loc="upper left", frameon=False, markerscale=6)
         if i == 0:
             _label(ax, "c")
     ax = fig.add_subplot(top[5])
@@ -161,7 +165,7 @@ def draw(points_b: pd.DataFrame, points_c: pd.DataFrame, distances: pd.DataFrame
     row_e = gs[1].subgridspec(1, len(labels_e), wspace=0.05)
     for i, lab in enumerate(labels_e):
         ax = fig.add_subplot(row_e[i], projection="3d")
-        render_trees(ax, points_e, lab.replace(", ", "\n"), labels=[lab], marker_size=0.3)
+        render_trees(ax, points_e, lab.replace(", ", "\n"), labels=[lab], marker_size=1.0)
         if i == 0:
             _label(ax, "e")
     n_b = phase["branchings"].nunique()

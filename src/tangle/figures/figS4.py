@@ -9,6 +9,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from matplotlib.ticker import MaxNLocator
 
 from tangle.figures.style import panel_label, suptitle
 
@@ -23,6 +24,7 @@ def draw(trajectories: pd.DataFrame, synthetic: bool = False):
         wide = sub.pivot(index="cycle", columns="replicate", values="distance_units")
         ax.plot(wide.index, wide.to_numpy(), color="0.6", lw=0.3, alpha=0.4)
         ax.plot(wide.index, wide.mean(axis=1), color="k", lw=2, label="mean")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.set_xlabel("push-and-jiggle cycle")
         ax.set_ylabel("centre-of-mass distance (units)")
         ax.set_title(f"{k} kicks per cycle, {wide.shape[1]} trajectories")

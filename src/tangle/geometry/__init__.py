@@ -37,10 +37,17 @@ volumes are that unit cubed. API summary:
     ``overlap_volume(moving, field, pose=None, extrapolate=True)``;
     ``collides(moving, field, pose=None)``: conservative yes/no (never misses an overlap of positive
     volume; containment counts), early exit.
+``branches``
+    ``BranchShape``, ``synthetic_branch(shape, rng)``: snowflake-yeast-like unions of ellipsoidal
+    cells (um), for tests, the accuracy study and benchmarks.
+``kernels_field``
+    Batch queries without Python overhead: ``overlap_volumes(rots, ts, overlap_arguments(...))``
+    and ``collides_many(rots, ts, collision_arguments(...))``.
 ``exact``
     References: ``sphere_lens_volume``, ``box_overlap_volume``,
     ``ellipsoid_union_overlap_volume`` (exact z-intervals on a fine line grid),
     ``manifold_overlap_volume`` (manifold3d booleans).
 ``accuracy``
-    Accuracy-versus-cost tables for the overlap volume and the yes/no test.
+    Accuracy-versus-cost tables for the overlap volume and the yes/no test
+    (``EngineAccuracyParameters``, ``overlap_accuracy_rows``, ``collision_accuracy``).
 """

@@ -114,15 +114,18 @@ def overlap_accuracy_rows(params: EngineAccuracyParameters, seed: int) -> list[d
         for extrapolate, label in ((False, "trilinear"), (True, "extrapolated (h, 2h)")):
             errs, costs = [], []
             for p, ex in zip(poses, exact, strict=True):
-                v, dt = _timed(lambda p=p, e=extrapolate: overlap_volume(body_b, field, p, e),
-                               params.repeats)
+                def query(p=p, e=extrapolate, bb=body_b, ff=field):
+                    return overlap_volume(bb, ff, p, e)
+
+                v, dt = _timed(query, params.repeats)
                 errs.append(abs(v - ex) / ex)
                 costs.append(dt)
             rows.append(dict(
-                panel="engine: overlap volume of two branches", knob=f"voxel spacing h (um), {label}",
+                panel="engine: overlap volume of two branches",
+                knob=f"voxel spacing h (um), {label}",
                 knob_value=h, error=float(np.mean(errs)),
                 error_label="mean |relative error| vs exact line integral",
-                cost=float(np.mean(costs)), cost_label="time per query (s)",
+                cost=float(np.mean(costs)), cost_label="time per query, Python API (s)",
                 is_default=bool(extrapolate and h == params.default_spacing_um),
                 note=f"{params.n_cells}-cell branches, {params.n_poses} poses, exact overlap "
                      f"{exact.min():.1f}-{exact.max():.1f} um^3, max error {max(errs):.2e}",
@@ -130,11 +133,33 @@ def overlap_accuracy_rows(params: EngineAccuracyParameters, seed: int) -> list[d
     return rows
 
 
+def surface_gap(cells_a, cells_b, points_per_cell: int = 3000) -> float:
+    """Smallest distance (um) between surface samples of two unions of ellipsoids: the Euclidean
+    gap, over-estimated by at most ~ spacing^2 / (4 R) (spacing of the samples, R the smaller
+    curvature radius; ~0.01 um for the branches here). Meaningful only for disjoint bodies."""
+    from scipy.spatial import cKDTree
+
+    from tangle.geometry.directions import fibonacci_directions
+
+    u = fibonacci_directions(points_per_cell)
+
+    def samples(cells):
+        c, ax, r = cells
+        return (c[:, None, :] + np.einsum("nij,nj,kj->nki", r, ax, u)).reshape(-1, 3)
+
+    d, _ = cKDTree(samples(cells_a)).query(samples(cells_b), k=1)
+    return float(d.min())
+
+
+GAP_BINS_UM = (0.0, 0.1, 0.2, 0.4, 0.8, 1.6, np.inf)
+
+
 def collision_accuracy(params: EngineAccuracyParameters, seed: int):
     """Rows (misclassified fraction vs time per query, per spacing) and a per-gap table of
     missed and false collisions. Poses: B moved along the approach direction to
-    ``contact + gap`` (gap < 0 overlaps), each also turned by a small random rotation about the
-    contact point; truth from the exact line-integral overlap (> 0)."""
+    ``contact + gap`` (gap < 0 overlaps) and turned by up to 1 degree about its centre; truth from
+    the exact line-integral overlap (> 0); the Euclidean gap of separated poses from
+    :func:`surface_gap`."""
     a, b, _, u, t_contact = contact_pair(params.n_cells, seed, params.target_overlap_um3)
     rng = generator(seed, "engine-accuracy", "collision-poses")
     b_centre = np.average(b[0], axis=0)
@@ -144,35 +169,37 @@ def collision_accuracy(params: EngineAccuracyParameters, seed: int):
                            strict=True):
             p = Pose.identity().translated(t_contact + g * u).rotated_about(
                 b_centre + t_contact, ax, ang)
-            truth = ellipsoid_union_overlap_volume(a, posed_cells(b, p.matrix, p.translation),
-                                                   params.reference_line_um) > 0
-            cases.append((g, p, truth))
+            posed = posed_cells(b, p.matrix, p.translation)
+            truth = ellipsoid_union_overlap_volume(a, posed, params.reference_line_um) > 0
+            gap = 0.0 if truth else surface_gap(a, posed)
+            cases.append((gap, p, truth))
     rows, per_gap = [], []
     for h in params.spacings_um:
         body_a = Body.from_ellipsoids(*a[:2], h, rotations=a[2])
         body_b = Body.from_ellipsoids(*b[:2], h, rotations=b[2])
         field = StaticField([body_a.solid])
         results = []
-        for g, p, truth in cases:
-            hit, dt = _timed(lambda p=p: collides(body_b, field, p), params.repeats)
-            results.append((g, truth, hit, dt))
+        for gap, p, truth in cases:
+            hit, dt = _timed(lambda p=p, bb=body_b, ff=field: collides(bb, ff, p), params.repeats)
+            results.append((gap, truth, hit, dt))
         missed = sum(1 for _, t, hit, _ in results if t and not hit)
         false = sum(1 for _, t, hit, _ in results if hit and not t)
+        worst = max((g for g, t, hit, _ in results if hit and not t), default=0.0)
         rows.append(dict(
             panel="engine: yes/no collision", knob="voxel spacing h (um)", knob_value=h,
             error=(missed + false) / len(results),
-            error_label="fraction of poses misclassified (gaps -0.4..1.2 um)",
-            cost=float(np.mean([r[3] for r in results])), cost_label="time per query (s)",
+            error_label="fraction of near-contact poses misclassified",
+            cost=float(np.mean([r[3] for r in results])),
+            cost_label="time per query, Python API (s)",
             is_default=bool(h == params.default_spacing_um),
-            note=f"missed {missed}, false {false} of {len(results)}",
+            note=f"missed {missed}, false {false} of {len(results)}; widest gap reported as a "
+                 f"collision {worst:.2f} um",
         ))
-        for g in params.gaps_um:
-            sel = [r for r in results if r[0] == g]
-            per_gap.append(dict(
-                spacing_um=h, gap_um=g, n=len(sel),
-                true_collisions=sum(1 for r in sel if r[1]),
-                missed=sum(1 for r in sel if r[1] and not r[2]),
-                false_collisions=sum(1 for r in sel if r[2] and not r[1]),
-                time_per_query_s=float(np.mean([r[3] for r in sel])),
-            ))
+        sel = [r for r in results if r[1]]
+        per_gap.append(dict(spacing_um=h, gap_from_um=np.nan, gap_to_um=0.0, n=len(sel),
+                            missed=sum(1 for r in sel if not r[2]), false_collisions=0))
+        for lo, hi in zip(GAP_BINS_UM[:-1], GAP_BINS_UM[1:], strict=True):
+            sel = [r for r in results if not r[1] and lo <= r[0] < hi]
+            per_gap.append(dict(spacing_um=h, gap_from_um=lo, gap_to_um=hi, n=len(sel), missed=0,
+                                false_collisions=sum(1 for r in sel if r[2])))
     return rows, per_gap

@@ -10,12 +10,13 @@ frame; ``pose`` maps it to the world.
 
 from __future__ import annotations
 
-import dataclasses
+import copy
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 from scipy import ndimage
+from scipy.spatial import cKDTree
 
 from tangle.geometry.directions import fibonacci_directions
 from tangle.geometry.field import MovingSamples, cell_mask
@@ -23,12 +24,13 @@ from tangle.geometry.hull import ConvexHull, convex_hull
 from tangle.geometry.pose import Pose
 from tangle.geometry.solid import (
     VoxelSolid,
+    ellipsoid_forms,
     solid_from_ellipsoids,
     solid_from_labels,
     solid_from_mesh,
 )
 
-SURFACE_POINTS_PER_ELLIPSOID = 96
+SURFACE_POINTS_PER_ELLIPSOID = 300
 
 
 @dataclass(frozen=True)
@@ -63,7 +65,16 @@ class Body:
         solid = solid_from_ellipsoids(c, a, r, spacing, supersample)
         u = fibonacci_directions(SURFACE_POINTS_PER_ELLIPSOID)
         pts = (c[:, None, :] + np.einsum("nij,nj,kj->nki", r, a, u)).reshape(-1, 3)
-        return cls(solid, pts, name)
+        owner = np.repeat(np.arange(len(c)), len(u))
+        m, _ = ellipsoid_forms(a, r)
+        inside_other = np.zeros(len(pts), dtype=bool)
+        tree = cKDTree(pts)
+        for e, near in enumerate(tree.query_ball_point(c, a.max(axis=1))):
+            near = np.asarray(near, dtype=np.int64)  # drop samples buried inside another cell
+            d = pts[near] - c[e]
+            inside = (np.einsum("ni,ij,nj->n", d, m[e], d) < 1.0 - 1e-9) & (owner[near] != e)
+            inside_other[near[inside]] = True
+        return cls(solid, pts[~inside_other], name)
 
     @classmethod
     def from_spheres(cls, centres, radius, spacing, supersample: int = 4,
@@ -108,7 +119,11 @@ class Body:
     # ---- derived quantities -------------------------------------------------------------------
     def with_pose(self, pose: Pose) -> Body:
         """The same body (sharing its cached samples) at another pose."""
-        return dataclasses.replace(self, pose=pose)
+        if not isinstance(pose, Pose):
+            raise TypeError(f"pose must be a Pose, got {type(pose).__name__}")
+        out = copy.copy(self)
+        object.__setattr__(out, "pose", pose)
+        return out
 
     @property
     def volume(self) -> float:
@@ -147,7 +162,8 @@ class Body:
         """Samples of the whole solid (every voxel with occupancy > 0), for overlap volumes."""
         if "volume_samples" not in self._cache:
             occ = self.solid.occupancy
-            self._cache["volume_samples"] = MovingSamples.from_solid(self.solid, occ > 0)
+            self._cache["volume_samples"] = MovingSamples.from_solid(self.solid, occ > 0,
+                                                                     brick_voxels=2)
         return self._cache["volume_samples"]
 
     @property

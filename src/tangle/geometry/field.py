@@ -5,7 +5,7 @@
 the occupancy dilated by one voxel interpolates to a positive value, which makes the yes/no test
 conservative: any overlap of positive volume is reported, see
 :func:`tangle.geometry.queries.collides`). :class:`MovingSamples` holds a moving solid's sample
-points (voxel centres with volume weights) grouped into bricks of 4^3 and chunks of 16^3 voxels.
+points (voxel centres with volume weights) grouped into bricks, chunks and super-chunks.
 """
 
 from __future__ import annotations
@@ -20,7 +20,8 @@ from tangle.geometry.pose import Pose
 from tangle.geometry.solid import VoxelSolid, lattice_grid
 
 BRICK_VOXELS = 4
-CHUNK_VOXELS = 16
+CHUNK_VOXELS = 8
+SUPER_VOXELS = 32
 
 
 def _edt(mask: np.ndarray, spacing: np.ndarray) -> np.ndarray:
@@ -136,7 +137,10 @@ class StaticField:
 
 @dataclass(frozen=True)
 class MovingSamples:
-    """Body-frame sample points with volume weights, grouped into bricks and chunks."""
+    """Body-frame sample points with volume weights, grouped into bricks (``brick_voxels``^3
+    voxels), chunks (8^3) and super-chunks (32^3); each group has a bounding ball and its total
+    weight, and ``*_start`` index the next level (points for bricks, bricks for chunks, chunks
+    for supers)."""
 
     points: np.ndarray
     weights: np.ndarray
@@ -148,39 +152,59 @@ class MovingSamples:
     chunk_centre: np.ndarray
     chunk_radius: np.ndarray
     chunk_weight: np.ndarray
+    super_start: np.ndarray
+    super_centre: np.ndarray
+    super_radius: np.ndarray
+    super_weight: np.ndarray
 
     @classmethod
-    def from_solid(cls, solid: VoxelSolid, mask: np.ndarray) -> MovingSamples:
-        """Samples at the centres of the voxels in ``mask``; weight = occupancy x voxel volume."""
+    def from_solid(cls, solid: VoxelSolid, mask: np.ndarray,
+                   brick_voxels: int = BRICK_VOXELS) -> MovingSamples:
+        """Samples at the centres of the voxels in ``mask``; weight = occupancy x voxel volume.
+        ``brick_voxels`` (1, 2, 4 or 8) sets the finest group: small bricks cull tighter around
+        the static surface (volumes), larger ones need fewer checks (sparse boundary samples)."""
+        if brick_voxels not in (1, 2, 4, 8):
+            raise ValueError(f"brick_voxels must be 1, 2, 4 or 8, got {brick_voxels!r}")
         idx = np.argwhere(mask)
         if len(idx) == 0:
             raise ValueError("a moving body needs at least one occupied voxel")
-        brick = idx // BRICK_VOXELS
-        chunk = idx // CHUNK_VOXELS
-        order = np.lexsort((brick[:, 2], brick[:, 1], brick[:, 0],
-                            chunk[:, 2], chunk[:, 1], chunk[:, 0]))
-        idx, brick, chunk = idx[order], brick[order], chunk[order]
+        keys = [idx // n for n in (SUPER_VOXELS, CHUNK_VOXELS, brick_voxels)]
+        order = np.lexsort(tuple(k[:, d] for k in reversed(keys) for d in (2, 1, 0)))
+        idx = idx[order]
+        keys = [k[order] for k in keys]
         points = np.ascontiguousarray(solid.origin + idx * solid.spacing)
-        weights = solid.occupancy[tuple(idx.T)] * solid.voxel_volume
-        b_new = np.r_[True, np.any(brick[1:] != brick[:-1], axis=1)]
-        c_new = np.r_[True, np.any(chunk[1:] != chunk[:-1], axis=1)]
-        b_start = np.r_[np.flatnonzero(b_new), len(idx)]
-        p_chunk_start = np.flatnonzero(c_new)
-        c_start = np.r_[np.searchsorted(b_start[:-1], p_chunk_start), len(b_start) - 1]
+        weights = np.ascontiguousarray(solid.occupancy[tuple(idx.T)] * solid.voxel_volume)
+        # first point of every group, per level (a finer group never spans two coarser ones)
+        firsts = [np.flatnonzero(np.r_[True, np.any(k[1:] != k[:-1], axis=1)]) for k in keys]
 
-        def balls(starts):
-            n = len(starts) - 1
-            centre = np.empty((n, 3))
-            radius = np.empty(n)
-            weight = np.empty(n)
-            for g in range(n):
-                p = points[starts[g]:starts[g + 1]]
-                centre[g] = 0.5 * (p.min(axis=0) + p.max(axis=0))
-                radius[g] = np.sqrt(((p - centre[g]) ** 2).sum(axis=1).max())
-                weight[g] = weights[starts[g]:starts[g + 1]].sum()
+        def balls(first):
+            starts = np.r_[first, len(idx)]
+            n = len(first)
+            lo = np.minimum.reduceat(points, first, axis=0)
+            hi = np.maximum.reduceat(points, first, axis=0)
+            centre = 0.5 * (lo + hi)
+            owner = np.repeat(np.arange(n), np.diff(starts))
+            d2 = np.sum((points - centre[owner]) ** 2, axis=1)
+            radius = np.sqrt(np.maximum.reduceat(d2, first))
+            weight = np.add.reduceat(weights, first)
             return centre, radius, weight
 
-        bc, br, bw = balls(b_start)
-        cc, cr, cw = balls(np.r_[p_chunk_start, len(idx)])
-        return cls(points, np.ascontiguousarray(weights), b_start.astype(np.int64), bc, br, bw,
-                   c_start.astype(np.int64), cc, cr, cw)
+        sup, chk, brk = firsts
+        bc, br, bw = balls(brk)
+        cc, cr, cw = balls(chk)
+        sc, sr, sw = balls(sup)
+        b_start = np.r_[brk, len(idx)].astype(np.int64)
+        c_start = np.r_[np.searchsorted(brk, chk), len(brk)].astype(np.int64)
+        s_start = np.r_[np.searchsorted(chk, sup), len(chk)].astype(np.int64)
+        return cls(points, weights, b_start, bc, br, bw, c_start, cc, cr, cw, s_start, sc, sr, sw)
+
+    def group_arrays(self, with_weights: bool) -> tuple:
+        """The flat arrays the kernels take, finest level first."""
+        if with_weights:
+            return (self.points, self.weights,
+                    self.brick_start, self.brick_centre, self.brick_radius, self.brick_weight,
+                    self.chunk_start, self.chunk_centre, self.chunk_radius, self.chunk_weight,
+                    self.super_start, self.super_centre, self.super_radius, self.super_weight)
+        return (self.points, self.brick_start, self.brick_centre, self.brick_radius,
+                self.chunk_start, self.chunk_centre, self.chunk_radius,
+                self.super_start, self.super_centre, self.super_radius)

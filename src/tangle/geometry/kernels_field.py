@@ -10,9 +10,9 @@ voxel nearest to y,
 * ``dist_out[v] - |y - c_v| - hdiag > r``  means the ball sees zero occupancy, and
 * ``dist_in[v] - |y - c_v| - hdiag > r``   means the ball sees full occupancy.
 
-The moving body is a set of sample points with volume weights, grouped two levels deep: chunks
-of bricks of points, each group with a bounding ball in the body frame. A query transforms a
-group's centre and only descends into groups that the field does not decide at once.
+The moving body is a set of sample points with volume weights, grouped three levels deep
+(super-chunks of chunks of bricks of points), each group with a bounding ball in the body frame.
+A query transforms a group's centre and only descends into groups the field does not decide.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from numba import njit
 CULL_STRIDE = 2  # the culling grids keep every CULL_STRIDE-th voxel centre per axis (cache-sized)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def trilinear(occ, origin, inv_spacing, x, y, z):
     """Trilinear interpolation of voxel-centre values ``occ``; zero outside the grid."""
     u = (x - origin[0]) * inv_spacing[0]
@@ -48,7 +48,7 @@ def trilinear(occ, origin, inv_spacing, x, y, z):
     return c0 * (1.0 - fw) + c1 * fw
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def cell_flag(mask, origin, inv_spacing, x, y, z):
     """``mask[i, j, k]`` of the cell between voxel centres (i..i+1, j..j+1, k..k+1) holding the
     point; False outside the grid."""
@@ -65,7 +65,7 @@ def cell_flag(mask, origin, inv_spacing, x, y, z):
     return mask[i, j, k] != 0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _nearest(dist, origin, spacing, y0, y1, y2):
     """dist[v] and |y - c_v| for the culling-grid centre v nearest to y (clamped into the grid);
     ``spacing`` is the culling grid's."""
@@ -78,24 +78,25 @@ def _nearest(dist, origin, spacing, y0, y1, y2):
     return dist[i, j, k], np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _margin_out(dist, origin, spacing, y0, y1, y2):
     """Lower bound on the distance from y to the nearest positive voxel centre: the larger of
     dist[v] - |y - c_v| and the distance to the box of culling centres (>= |y - c_v| - half its
     diagonal); the positive centres lie within one fine voxel of that box."""
     d, dc = _nearest(dist, origin, spacing, y0, y1, y2)
-    half = 0.5 * np.sqrt(spacing[0] ** 2 + spacing[1] ** 2 + spacing[2] ** 2)
+    half = 0.5 * np.sqrt(spacing[0] * spacing[0] + spacing[1] * spacing[1]
+                         + spacing[2] * spacing[2])
     return max(d - dc, dc - 2.0 * half)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _margin_in(dist, origin, spacing, y0, y1, y2):
     """Lower bound on the distance from y to the nearest non-full voxel centre."""
     d, dc = _nearest(dist, origin, spacing, y0, y1, y2)
     return d - dc
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _xf(rot, t, p):
     return (
         rot[0, 0] * p[0] + rot[0, 1] * p[1] + rot[0, 2] * p[2] + t[0],
@@ -105,11 +106,36 @@ def _xf(rot, t, p):
 
 
 @njit(cache=True)
+def _bricks_volume(rot, t, c, points, weights, brick_start, brick_centre, brick_radius,
+                   brick_weight, chunk_start, occ, dist_out, dist_in, origin, spacing, cs, inv,
+                   hdiag):
+    total = 0.0
+    for b in range(chunk_start[c], chunk_start[c + 1]):
+        z0, z1, z2 = _xf(rot, t, brick_centre[b])
+        rb = brick_radius[b] + hdiag
+        if _margin_out(dist_out, origin, cs, z0, z1, z2) > rb:
+            continue
+        if _margin_in(dist_in, origin, cs, z0, z1, z2) > rb:
+            total += brick_weight[b]
+            continue
+        for p in range(brick_start[b], brick_start[b + 1]):
+            q0 = points[p, 0]
+            q1 = points[p, 1]
+            q2 = points[p, 2]
+            x0 = rot[0, 0] * q0 + rot[0, 1] * q1 + rot[0, 2] * q2 + t[0]
+            x1 = rot[1, 0] * q0 + rot[1, 1] * q1 + rot[1, 2] * q2 + t[1]
+            x2 = rot[2, 0] * q0 + rot[2, 1] * q1 + rot[2, 2] * q2 + t[2]
+            total += weights[p] * trilinear(occ, origin, inv, x0, x1, x2)
+    return total
+
+
+@njit(cache=True)
 def overlap_volume(
     rot, t,
     points, weights,
     brick_start, brick_centre, brick_radius, brick_weight,
     chunk_start, chunk_centre, chunk_radius, chunk_weight,
+    super_start, super_centre, super_radius, super_weight,
     occ, dist_out, dist_in, origin, spacing,
 ):
     """Sum over moving sample points of weight * static occupancy at the posed point."""
@@ -117,31 +143,45 @@ def overlap_volume(
     inv = 1.0 / spacing
     cs = spacing * CULL_STRIDE
     total = 0.0
-    for c in range(chunk_centre.shape[0]):
-        y0, y1, y2 = _xf(rot, t, chunk_centre[c])
-        r = chunk_radius[c] + hdiag
-        if _margin_out(dist_out, origin, cs, y0, y1, y2) > r:
+    for g in range(super_centre.shape[0]):
+        w0, w1, w2 = _xf(rot, t, super_centre[g])
+        rs = super_radius[g] + hdiag
+        if _margin_out(dist_out, origin, cs, w0, w1, w2) > rs:
             continue
-        if _margin_in(dist_in, origin, cs, y0, y1, y2) > r:
-            total += chunk_weight[c]
+        if _margin_in(dist_in, origin, cs, w0, w1, w2) > rs:
+            total += super_weight[g]
             continue
-        for b in range(chunk_start[c], chunk_start[c + 1]):
-            z0, z1, z2 = _xf(rot, t, brick_centre[b])
-            rb = brick_radius[b] + hdiag
-            if _margin_out(dist_out, origin, cs, z0, z1, z2) > rb:
+        for c in range(super_start[g], super_start[g + 1]):
+            y0, y1, y2 = _xf(rot, t, chunk_centre[c])
+            r = chunk_radius[c] + hdiag
+            if _margin_out(dist_out, origin, cs, y0, y1, y2) > r:
                 continue
-            if _margin_in(dist_in, origin, cs, z0, z1, z2) > rb:
-                total += brick_weight[b]
+            if _margin_in(dist_in, origin, cs, y0, y1, y2) > r:
+                total += chunk_weight[c]
                 continue
-            for p in range(brick_start[b], brick_start[b + 1]):
-                q0 = points[p, 0]
-                q1 = points[p, 1]
-                q2 = points[p, 2]
-                x0 = rot[0, 0] * q0 + rot[0, 1] * q1 + rot[0, 2] * q2 + t[0]
-                x1 = rot[1, 0] * q0 + rot[1, 1] * q1 + rot[1, 2] * q2 + t[1]
-                x2 = rot[2, 0] * q0 + rot[2, 1] * q1 + rot[2, 2] * q2 + t[2]
-                total += weights[p] * trilinear(occ, origin, inv, x0, x1, x2)
+            total += _bricks_volume(rot, t, c, points, weights, brick_start, brick_centre,
+                                    brick_radius, brick_weight, chunk_start, occ, dist_out,
+                                    dist_in, origin, spacing, cs, inv, hdiag)
     return total
+
+
+@njit(cache=True)
+def _bricks_hit(rot, t, c, points, brick_start, brick_centre, brick_radius, chunk_start, cells,
+                dist_out, origin, cs, inv, hdiag):
+    for b in range(chunk_start[c], chunk_start[c + 1]):
+        z0, z1, z2 = _xf(rot, t, brick_centre[b])
+        if _margin_out(dist_out, origin, cs, z0, z1, z2) > brick_radius[b] + hdiag:
+            continue
+        for p in range(brick_start[b], brick_start[b + 1]):
+            q0 = points[p, 0]
+            q1 = points[p, 1]
+            q2 = points[p, 2]
+            x0 = rot[0, 0] * q0 + rot[0, 1] * q1 + rot[0, 2] * q2 + t[0]
+            x1 = rot[1, 0] * q0 + rot[1, 1] * q1 + rot[1, 2] * q2 + t[1]
+            x2 = rot[2, 0] * q0 + rot[2, 1] * q1 + rot[2, 2] * q2 + t[2]
+            if cell_flag(cells, origin, inv, x0, x1, x2):
+                return True
+    return False
 
 
 @njit(cache=True)
@@ -150,6 +190,7 @@ def collides(
     points,
     brick_start, brick_centre, brick_radius,
     chunk_start, chunk_centre, chunk_radius,
+    super_start, super_centre, super_radius,
     cells, dist_out, origin, spacing,
     ref_points, moving_cells, moving_origin, moving_spacing,
 ):
@@ -161,23 +202,17 @@ def collides(
     inv = 1.0 / spacing
     cs = spacing * CULL_STRIDE
     minv = 1.0 / moving_spacing
-    for c in range(chunk_centre.shape[0]):
-        y0, y1, y2 = _xf(rot, t, chunk_centre[c])
-        if _margin_out(dist_out, origin, cs, y0, y1, y2) > chunk_radius[c] + hdiag:
+    for g in range(super_centre.shape[0]):
+        w0, w1, w2 = _xf(rot, t, super_centre[g])
+        if _margin_out(dist_out, origin, cs, w0, w1, w2) > super_radius[g] + hdiag:
             continue
-        for b in range(chunk_start[c], chunk_start[c + 1]):
-            z0, z1, z2 = _xf(rot, t, brick_centre[b])
-            if _margin_out(dist_out, origin, cs, z0, z1, z2) > brick_radius[b] + hdiag:
+        for c in range(super_start[g], super_start[g + 1]):
+            y0, y1, y2 = _xf(rot, t, chunk_centre[c])
+            if _margin_out(dist_out, origin, cs, y0, y1, y2) > chunk_radius[c] + hdiag:
                 continue
-            for p in range(brick_start[b], brick_start[b + 1]):
-                q0 = points[p, 0]
-                q1 = points[p, 1]
-                q2 = points[p, 2]
-                x0 = rot[0, 0] * q0 + rot[0, 1] * q1 + rot[0, 2] * q2 + t[0]
-                x1 = rot[1, 0] * q0 + rot[1, 1] * q1 + rot[1, 2] * q2 + t[1]
-                x2 = rot[2, 0] * q0 + rot[2, 1] * q1 + rot[2, 2] * q2 + t[2]
-                if cell_flag(cells, origin, inv, x0, x1, x2):
-                    return True
+            if _bricks_hit(rot, t, c, points, brick_start, brick_centre, brick_radius,
+                           chunk_start, cells, dist_out, origin, cs, inv, hdiag):
+                return True
     for q in range(ref_points.shape[0]):
         # inverse pose: rot^T (x - t)
         d0 = ref_points[q, 0] - t[0]

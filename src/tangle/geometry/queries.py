@@ -42,15 +42,13 @@ def overlap_volume(moving: Body, field: StaticField, pose: Pose | None = None,
 
 
 def overlap_arguments(moving: Body, field: StaticField) -> tuple:
-    """The flat arrays :func:`kernels_field.overlap_volume` takes after (rot, t), in order."""
+    """The flat arrays :func:`kernels_field.overlap_volume` takes after (rot, t), in order
+    (cached on the body per field)."""
     _check(moving, field)
-    s = moving.volume_samples
-    return (
-        s.points, s.weights,
-        s.brick_start, s.brick_centre, s.brick_radius, s.brick_weight,
-        s.chunk_start, s.chunk_centre, s.chunk_radius, s.chunk_weight,
-        *field.overlap_arrays,
-    )
+    key = ("overlap_arguments", field)
+    if key not in moving._cache:
+        moving._cache[key] = (*moving.volume_samples.group_arrays(True), *field.overlap_arrays)
+    return moving._cache[key]
 
 
 def _overlap_once(moving: Body, field: StaticField, p: Pose) -> float:
@@ -58,16 +56,18 @@ def _overlap_once(moving: Body, field: StaticField, p: Pose) -> float:
 
 
 def collision_arguments(moving: Body, field: StaticField) -> tuple:
-    """The flat arrays :func:`kernels_field.collides` takes after (rot, t), in order."""
+    """The flat arrays :func:`kernels_field.collides` takes after (rot, t), in order (cached on the
+    body per field)."""
     _check(moving, field)
-    s = moving.boundary_samples
-    occ, dout, origin, spacing, refs = field.collision_arrays
-    return (
-        s.points, s.brick_start, s.brick_centre, s.brick_radius,
-        s.chunk_start, s.chunk_centre, s.chunk_radius,
-        occ, dout, origin, spacing,
-        refs, moving.collision_cells, moving.solid.origin, moving.solid.spacing,
-    )
+    key = ("collision_arguments", field)
+    if key not in moving._cache:
+        occ, dout, origin, spacing, refs = field.collision_arrays
+        moving._cache[key] = (
+            *moving.boundary_samples.group_arrays(False),
+            occ, dout, origin, spacing,
+            refs, moving.collision_cells, moving.solid.origin, moving.solid.spacing,
+        )
+    return moving._cache[key]
 
 
 def collides(moving: Body, field: StaticField, pose: Pose | None = None) -> bool:

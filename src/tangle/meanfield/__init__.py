@@ -4,7 +4,8 @@ Modules: :mod:`~tangle.meanfield.model` (parameters, closed forms), :mod:`~tangl
 (finite volumes in r), :mod:`~tangle.meanfield.solver` (the bounded time integrator, kernels in
 :mod:`~tangle.meanfield._kernels`), :mod:`~tangle.meanfield.growth` (growing clusters and barriers),
 :mod:`~tangle.meanfield.push` (scenario "push"), :mod:`~tangle.meanfield.tunnel` (scenario "tunnel",
-traversal times).
+traversal times), :mod:`~tangle.meanfield.study` (the workflow's Figure 4, accuracy and paper-row
+studies from the ``meanfield`` config section).
 """
 
 from tangle.meanfield.grid import RadialGrid

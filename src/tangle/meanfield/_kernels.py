@@ -28,7 +28,7 @@ FLUSH_DENSITY = 1e-300
 
 @njit(cache=True)
 def logistic_factors(static, k, phi_s, dt, num, den, gain):
-    """Per-cell factors of the exact logistic map over ``dt`` (see :func:`logistic_step`), with
+    """Per-cell factors of the exact logistic map over ``dt`` (see :func:`_logistic_cell`), with
     a = K (1 - static/phi_s): for a <= 0 num = e^{a dt}, den = 1, gain = (K/phi_s)(e^{a dt} - 1)/a;
     for a > 0 (divided through by e^{a dt}, so stiff K cannot overflow) num = 1, den = e^{-a dt},
     gain = (K/phi_s)(1 - e^{-a dt})/a. Continuous at a = 0."""
@@ -46,34 +46,58 @@ def logistic_factors(static, k, phi_s, dt, num, den, gain):
 
 
 @njit(cache=True)
-def logistic_step(rho, num, den, gain):
-    """Exact solution of d rho_i/dt = K rho_i (1 - (sum_j rho_j + static)/phi_s) over the step of
-    :func:`logistic_factors`, in place.
+def _logistic_cell(rho, j, num, den, gain):
+    """Exact logistic map of cell j over the step of :func:`logistic_factors`, in place.
 
     All evolving fields share the per-capita rate, so their sum S obeys a logistic equation with
     rate a = K (1 - static/phi_s): S(dt) = S e^{a dt} / (1 + S (K/phi_s)(e^{a dt} - 1)/a), and each
     field keeps its share of S.
     """
-    n_fields, n_cells = rho.shape
-    for j in range(n_cells):
-        s = 0.0
-        for i in range(n_fields):
-            s += rho[i, j]
-        if s <= 0.0:
-            continue
+    n_fields = rho.shape[0]
+    s = 0.0
+    for i in range(n_fields):
+        s += rho[i, j]
+    if s > 0.0:
         f = num[j] / (den[j] + s * gain[j])
         for i in range(n_fields):
             rho[i, j] *= f
 
 
 @njit(cache=True)
-def diffusion_step(rho, static, d0, phi_max, dt, w_lo, w_hi, c_prime, d_prime):
-    """One backward-Euler step of d rho_i/dt = D_j (Lap rho_i)_j with D_j = D0 (1 - S_j/phi_max)
-    frozen at the current state, in place (Thomas algorithm; ``c_prime``, ``d_prime`` are work).
-    Results below FLUSH_DENSITY are set to 0."""
+def _finish_cell(rho, j, static, phi_max, num, den, gain):
+    """Second half of a step for cell j: False if the diffused sum breaks phi_max, else the logistic
+    half step and a rescale of round-off excess (< BOUND_RTOL) down to phi_max."""
+    n_fields = rho.shape[0]
+    s = static[j]
+    for i in range(n_fields):
+        s += rho[i, j]
+    if s > phi_max * (1.0 + BOUND_RTOL):
+        return False
+    _logistic_cell(rho, j, num, den, gain)
+    s = 0.0
+    for i in range(n_fields):
+        s += rho[i, j]
+    room = phi_max - static[j]
+    if s > room and s > 0.0:
+        f = max(room, 0.0) / s
+        for i in range(n_fields):
+            rho[i, j] *= f
+    return True
+
+
+@njit(cache=True)
+def strang_step(rho, backup, static, num, den, gain, d0, phi_max, dt, w_lo, w_hi, c_prime):
+    """One Strang step in place, fused into two sweeps over the cells: (1) copy to ``backup``,
+    logistic half step, diffusivity D_j = D0 (1 - S_j/phi_max) from the half-stepped state and
+    forward elimination of the backward-Euler system (I - dt D L) x = rho; (2) back substitution
+    (results below FLUSH_DENSITY set to 0), bound check and the second logistic half step.
+    Returns False (state partly updated; restore ``backup``) when the diffused sum would exceed
+    phi_max. ``num``/``den``/``gain`` are :func:`logistic_factors` of dt/2; ``c_prime`` is work."""
     n_fields, n_cells = rho.shape
-    # diffusivity from the current total, one factorisation shared by all fields
     for j in range(n_cells):
+        for i in range(n_fields):
+            backup[i, j] = rho[i, j]
+        _logistic_cell(rho, j, num, den, gain)
         s = static[j]
         for i in range(n_fields):
             s += rho[i, j]
@@ -82,53 +106,28 @@ def diffusion_step(rho, static, d0, phi_max, dt, w_lo, w_hi, c_prime, d_prime):
             d = 0.0
         lo = -dt * d * w_lo[j]
         hi = -dt * d * w_hi[j]
-        diag = 1.0 - lo - hi
-        if j == 0:
-            denom = diag
-        else:
-            denom = diag - lo * c_prime[j - 1]
-        c_prime[j] = hi / denom
-        # store lo/denom and 1/denom for the right-hand sides
-        d_prime[0, j] = lo
-        d_prime[1, j] = 1.0 / denom
+        denom = 1.0 - lo - hi
+        if j > 0:
+            denom -= lo * c_prime[j - 1]
+        inv = 1.0 / denom
+        c_prime[j] = hi * inv
+        for i in range(n_fields):
+            if j > 0:
+                rho[i, j] = (rho[i, j] - lo * rho[i, j - 1]) * inv
+            else:
+                rho[i, j] *= inv
+    last = n_cells - 1
     for i in range(n_fields):
-        prev = 0.0
-        for j in range(n_cells):
-            prev = (rho[i, j] - d_prime[0, j] * prev) * d_prime[1, j]
-            rho[i, j] = prev
-        if rho[i, n_cells - 1] < FLUSH_DENSITY:
-            rho[i, n_cells - 1] = 0.0
-        for j in range(n_cells - 2, -1, -1):
+        if rho[i, last] < FLUSH_DENSITY:
+            rho[i, last] = 0.0
+    for j in range(last - 1, -1, -1):
+        for i in range(n_fields):
             x = rho[i, j] - c_prime[j] * rho[i, j + 1]
             rho[i, j] = x if x >= FLUSH_DENSITY else 0.0
-
-
-@njit(cache=True)
-def _bound_broken(rho, static, phi_max):
-    n_fields, n_cells = rho.shape
-    limit = phi_max * (1.0 + BOUND_RTOL)
-    for j in range(n_cells):
-        s = static[j]
-        for i in range(n_fields):
-            s += rho[i, j]
-        if s > limit:
-            return True
-    return False
-
-
-@njit(cache=True)
-def _clip_to_bound(rho, static, phi_max):
-    """Scale the evolving fields of cells whose sum exceeds phi_max by round-off (< BOUND_RTOL)."""
-    n_fields, n_cells = rho.shape
-    for j in range(n_cells):
-        s = 0.0
-        for i in range(n_fields):
-            s += rho[i, j]
-        room = phi_max - static[j]
-        if s > room and s > 0.0:
-            f = max(room, 0.0) / s
-            for i in range(n_fields):
-                rho[i, j] *= f
+        # cell j + 1 is no longer needed by the substitution: finish it
+        if not _finish_cell(rho, j + 1, static, phi_max, num, den, gain):
+            return False
+    return _finish_cell(rho, 0, static, phi_max, num, den, gain)
 
 
 @njit(cache=True)
@@ -167,7 +166,6 @@ def integrate(
     """
     n_fields, n_cells = rho.shape
     c_prime = np.empty(n_cells)
-    d_prime = np.empty((2, n_cells))
     backup = np.empty_like(rho)
     num = np.empty(n_cells)
     den = np.empty(n_cells)
@@ -202,13 +200,11 @@ def integrate(
         if i_snap < n_snaps and snap_times[i_snap] - t <= h:
             h = snap_times[i_snap] - t
             t_target = snap_times[i_snap]
-        backup[:, :] = rho
         if h != h_factors:
             logistic_factors(static, k, phi_s, 0.5 * h, num, den, gain)
             h_factors = h
-        logistic_step(rho, num, den, gain)
-        diffusion_step(rho, static, d0, phi_max, h, w_lo, w_hi, c_prime, d_prime)
-        if _bound_broken(rho, static, phi_max):
+        if not strang_step(rho, backup, static, num, den, gain, d0, phi_max, h, w_lo, w_hi,
+                           c_prime):
             rho[:, :] = backup
             n_rejected += 1
             n_ok = 0
@@ -216,8 +212,6 @@ def integrate(
             if dt < dt_min:
                 return t_cross, t, n_steps, n_rejected, STATUS_STEP_UNDERFLOW
             continue
-        logistic_step(rho, num, den, gain)
-        _clip_to_bound(rho, static, phi_max)
         t_new = t_target
         n_steps += 1
         # after a rejection, try a doubled step only once RECOVER_STEPS steps in a row succeeded

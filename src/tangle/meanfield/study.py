@@ -19,6 +19,7 @@ from tangle.meanfield.model import Model
 from tangle.meanfield.push import closest_approach, push_through_threshold
 from tangle.meanfield.solver import Discretisation
 from tangle.meanfield.tunnel import ResolutionWarning, Tunnel, grow_through, traversal_table
+from tangle.paper import Reproduced
 
 PANEL = "mean-field traversal time (sigma0 = {s}, w = {w})"
 
@@ -41,7 +42,22 @@ class MeanFieldStudy:
     threshold_fraction: float = 0.1
     t_max_time_units: float = 200.0
     min_cells_per_decay_length: float = 4.0
-    barrier_densities: tuple[float, ...] = (0.0, 0.1, 0.2, 0.3, 0.4, 0.45, 0.49, 0.499)
+    barrier_densities: tuple[float, ...] = (
+        0.0,
+        0.05,
+        0.1,
+        0.15,
+        0.2,
+        0.25,
+        0.3,
+        0.35,
+        0.4,
+        0.45,
+        0.47,
+        0.49,
+        0.495,
+        0.499,
+    )
     barrier_widths: tuple[float, ...] = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6)
     centre_fraction: float = 0.99
     push_radius: float = 5.0
@@ -65,22 +81,35 @@ class MeanFieldStudy:
 
     def __post_init__(self):
         # building the parameter objects validates every value they hold
-        self.model, self.disc, self.tunnel  # noqa: B018
-        for name in ("barrier_densities", "barrier_widths", "divergence_densities",
-                     "divergence_widths", "accuracy_n_cells", "accuracy_dt_time_units"):
+        _ = (self.model, self.disc, self.tunnel)
+        for name in (
+            "barrier_densities",
+            "barrier_widths",
+            "divergence_densities",
+            "divergence_widths",
+            "accuracy_n_cells",
+            "accuracy_dt_time_units",
+        ):
             if len(getattr(self, name)) == 0:
                 raise ValueError(f"{name} must not be empty")
-        if self.n_cells not in self.accuracy_n_cells:
-            raise ValueError(f"accuracy_n_cells {self.accuracy_n_cells} must contain the default "
-                             f"n_cells={self.n_cells} (it is marked on the accuracy curve)")
-        if self.dt_time_units not in self.accuracy_dt_time_units:
-            raise ValueError(f"accuracy_dt_time_units {self.accuracy_dt_time_units} must contain "
-                             f"the default dt_time_units={self.dt_time_units}")
-        if max(self.accuracy_n_cells) > self.accuracy_reference_n_cells:
-            raise ValueError("accuracy_reference_n_cells must be the largest grid of the study")
+        if max(*self.accuracy_n_cells, self.n_cells) > self.accuracy_reference_n_cells:
+            raise ValueError("accuracy_reference_n_cells must be the largest grid of the study "
+                             "(>= n_cells and every accuracy_n_cells)")
         for name in ("push_positions", "fig4a_snapshots"):
             if getattr(self, name) < 2:
                 raise ValueError(f"{name} must be >= 2, got {getattr(self, name)!r}")
+        densities = (*self.barrier_densities, *self.divergence_densities, self.accuracy_density)
+        bad = [s for s in densities if not 0 <= s <= self.phi_max]
+        if bad:
+            raise ValueError(f"barrier densities {bad} are outside [0, phi_max={self.phi_max}]")
+        widths = (*self.barrier_widths, *self.divergence_widths, self.divergence_width,
+                  self.accuracy_width)
+        lo = 2 * (self.barrier_centre - self.seed_radius)
+        hi = 2 * (self.radius - self.probe_offset - self.barrier_centre)
+        bad = [w for w in widths if not 0 <= w < min(lo, hi)]
+        if bad:
+            raise ValueError(f"barrier widths {bad} must be in [0, {min(lo, hi):g}) so that the "
+                             "barrier clears the seed and the probe stays inside the domain")
 
     @classmethod
     def from_config(cls, section: dict) -> MeanFieldStudy:
@@ -96,43 +125,76 @@ class MeanFieldStudy:
 
     @property
     def tunnel(self) -> Tunnel:
-        return Tunnel(self.barrier_centre, Seed(self.seed_radius, self.seed_density),
-                      self.probe_offset, self.threshold_fraction, self.t_max_time_units,
-                      self.min_cells_per_decay_length)
+        return Tunnel(
+            self.barrier_centre,
+            Seed(self.seed_radius, self.seed_density),
+            self.probe_offset,
+            self.threshold_fraction,
+            self.t_max_time_units,
+            self.min_cells_per_decay_length,
+        )
 
 
 def grown_cluster(study: MeanFieldStudy):
     """The cluster of scenario "push", grown in free space on the push domain."""
     disc = Discretisation(study.push_radius, study.push_n_cells, study.dt_time_units)
     seed = Seed(study.seed_radius, study.seed_density)
-    return disc, grow(study.model, disc, seed, centre_fraction=study.centre_fraction,
-                      n_snapshots=study.fig4a_snapshots)
+    return disc, grow(
+        study.model,
+        disc,
+        seed,
+        centre_fraction=study.centre_fraction,
+        n_snapshots=study.fig4a_snapshots,
+    )
 
 
 def push_panel(study: MeanFieldStudy) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Figure 4a top: (profiles, summary). Profiles on the line through both centres, long format
-    (x, curve, position, density): the grown cluster's growth ("growth", position = time) and the
-    second grown cluster ("barrier") at ``push_positions`` centre distances from far to the closest
-    approach (the last). Summary: closest approach, growth time and the push-through threshold."""
+    (x, curve, position, density) on 1201 points: the grown cluster's growth ("growth", position =
+    time) and the second grown cluster ("barrier") at ``push_positions`` centre distances from twice
+    the closest approach to the closest approach (the last). Summary: closest approach, growth
+    time and the push-through threshold."""
     disc, grown = grown_cluster(study)
     r = disc.grid.centres
     push = closest_approach(r, grown.profile, grown.profile, study.phi_max)
-    rows = []
-    x = push.x
-    keep = np.abs(x) <= disc.radius + 2 * disc.radius  # whole sampled line
-    for t, snap in zip(grown.snapshot_times, grown.snapshots, strict=True):
-        rows.append(pd.DataFrame({"x": x[keep], "curve": "growth", "position": t,
-                                  "density": np.interp(np.abs(x[keep]), r, snap, right=0.0)}))
     far = 2.0 * push.distance
+    x = np.linspace(-disc.radius, far + disc.radius, 1201)
+    rows = []
+    for t, snap in zip(grown.snapshot_times, grown.snapshots, strict=True):
+        rows.append(
+            pd.DataFrame(
+                {
+                    "x": x,
+                    "curve": "growth",
+                    "position": t,
+                    "density": np.interp(np.abs(x), r, snap, right=0.0),
+                }
+            )
+        )
     for d in np.linspace(far, push.distance, study.push_positions):
-        rows.append(pd.DataFrame({"x": x[keep], "curve": "barrier", "position": d,
-                                  "density": np.interp(np.abs(x[keep] - d), r, grown.profile,
-                                                       right=0.0)}))
-    summary = pd.DataFrame([{
-        "closest_approach": push.distance, "passes_through": push.passes_through,
-        "growth_time_units": grown.time_units, "centre_density": grown.profile[0],
-        "push_through_threshold": push_through_threshold(grown.profile, study.phi_max),
-        "phi_s": study.phi_s, "phi_max": study.phi_max}])
+        rows.append(
+            pd.DataFrame(
+                {
+                    "x": x,
+                    "curve": "barrier",
+                    "position": d,
+                    "density": np.interp(np.abs(x - d), r, grown.profile, right=0.0),
+                }
+            )
+        )
+    summary = pd.DataFrame(
+        [
+            {
+                "closest_approach": push.distance,
+                "passes_through": push.passes_through,
+                "growth_time_units": grown.time_units,
+                "centre_density": grown.profile[0],
+                "push_through_threshold": push_through_threshold(grown.profile, study.phi_max),
+                "phi_s": study.phi_s,
+                "phi_max": study.phi_max,
+            }
+        ]
+    )
     return pd.concat(rows, ignore_index=True), summary
 
 
@@ -141,12 +203,21 @@ def tunnel_panel(study: MeanFieldStudy) -> pd.DataFrame:
     phi_s, frozen, then the cluster growing through it. Long format (r, curve, time_units, density)
     with curve "barrier" (time_units 0) and "cluster" snapshots."""
     model, disc, tunnel = study.model, study.disc, study.tunnel
-    shell = grow(model, disc, Seed(study.fig4a_barrier_seed_radius,
-                                   study.fig4a_barrier_seed_density),
-                 centre=study.barrier_centre, centre_fraction=study.fig4a_barrier_centre_fraction)
-    run_tunnel = Tunnel(tunnel.barrier_centre, tunnel.seed, tunnel.probe_offset,
-                        tunnel.threshold_fraction, study.fig4a_t_max_time_units,
-                        tunnel.min_cells_per_decay_length)
+    shell = grow(
+        model,
+        disc,
+        Seed(study.fig4a_barrier_seed_radius, study.fig4a_barrier_seed_density),
+        centre=study.barrier_centre,
+        centre_fraction=study.fig4a_barrier_centre_fraction,
+    )
+    run_tunnel = Tunnel(
+        tunnel.barrier_centre,
+        tunnel.seed,
+        tunnel.probe_offset,
+        tunnel.threshold_fraction,
+        study.fig4a_t_max_time_units,
+        tunnel.min_cells_per_decay_length,
+    )
     times, snaps = grow_through(model, disc, run_tunnel, shell.profile, study.fig4a_snapshots)
     r = disc.grid.centres
     rows = [pd.DataFrame({"r": r, "curve": "barrier", "time_units": 0.0, "density": shell.profile})]
@@ -159,8 +230,9 @@ def traversal_grid(study: MeanFieldStudy) -> pd.DataFrame:
     """Figure 4b: traversal times over barrier_densities x barrier_widths, with the push-through
     threshold of the grown cluster (column push_through_threshold) and whether each barrier could
     be pushed through (pushable)."""
-    table = traversal_table(study.model, study.disc, study.tunnel, study.barrier_densities,
-                            study.barrier_widths)
+    table = traversal_table(
+        study.model, study.disc, study.tunnel, study.barrier_densities, study.barrier_widths
+    )
     _, grown = grown_cluster(study)
     threshold = push_through_threshold(grown.profile, study.phi_max)
     table["push_through_threshold"] = threshold
@@ -173,14 +245,23 @@ def divergence_scans(study: MeanFieldStudy) -> pd.DataFrame:
     divergence_width (scan "density"), and against width at accuracy_density (scan "width")."""
     disc = Discretisation(study.radius, study.divergence_n_cells, study.dt_time_units)
     t = study.tunnel
-    tunnel = Tunnel(t.barrier_centre, t.seed, t.probe_offset, t.threshold_fraction,
-                    study.divergence_t_max_time_units, t.min_cells_per_decay_length)
-    density = traversal_table(study.model, disc, tunnel, study.divergence_densities,
-                              [study.divergence_width])
-    width = traversal_table(study.model, disc, tunnel, [study.accuracy_density],
-                            study.divergence_widths)
-    return pd.concat([density.assign(scan="density"), width.assign(scan="width")],
-                     ignore_index=True)
+    tunnel = Tunnel(
+        t.barrier_centre,
+        t.seed,
+        t.probe_offset,
+        t.threshold_fraction,
+        study.divergence_t_max_time_units,
+        t.min_cells_per_decay_length,
+    )
+    density = traversal_table(
+        study.model, disc, tunnel, study.divergence_densities, [study.divergence_width]
+    )
+    width = traversal_table(
+        study.model, disc, tunnel, [study.accuracy_density], study.divergence_widths
+    )
+    return pd.concat(
+        [density.assign(scan="density"), width.assign(scan="width")], ignore_index=True
+    )
 
 
 def _solve_time(model, disc, tunnel, density, width) -> tuple[float, float]:
@@ -195,7 +276,9 @@ def accuracy_rows(study: MeanFieldStudy) -> list[dict]:
     """Traversal-time error against cost for the representative barrier (accuracy_density,
     accuracy_width): grid cells N at the finest time step (error against the reference grid at that
     step), and time step dt on the reference grid (error against the Richardson extrapolation
-    dt -> 0, the scheme being first order in dt). Rows for :func:`tangle.accuracy.accuracy_table`."""
+    dt -> 0, the scheme being first order in dt). The defaults n_cells and dt_time_units are always
+    among the settings (and marked). Rows for
+    :func:`tangle.accuracy.accuracy_table`."""
     model, tunnel = study.model, study.tunnel
     s, w = study.accuracy_density, study.accuracy_width
     dt_fine = min(study.accuracy_dt_time_units)
@@ -206,19 +289,157 @@ def accuracy_rows(study: MeanFieldStudy) -> list[dict]:
     t_half, _ = _solve_time(model, Discretisation(study.radius, n_ref, dt_fine / 2), tunnel, s, w)
     t_ref = 2 * t_half - t_ref_grid
     panel = PANEL.format(s=s, w=w)
-    common = {"panel": panel, "error_label": "relative error of traversal time",
-              "cost_label": "wall time per solve (s, 1 thread)"}
+    common = {
+        "panel": panel,
+        "error_label": "relative error of traversal time",
+        "cost_label": "wall time per solve (s, 1 thread)",
+    }
     rows = []
-    for n in study.accuracy_n_cells:
+    for n in sorted({*study.accuracy_n_cells, study.n_cells}):
         t, cost = _solve_time(model, Discretisation(study.radius, n, dt_fine), tunnel, s, w)
-        rows.append({**common, "knob": f"grid cells N (dt = {dt_fine:g})", "knob_value": n,
-                     "error": abs(t - t_ref_grid) / t_ref_grid if math.isfinite(t) else math.nan,
-                     "cost": cost, "is_default": n == study.n_cells,
-                     "note": f"reference N = {n_ref} at the same dt: t = {t_ref_grid:.6g}"})
-    for dt in study.accuracy_dt_time_units:
+        rows.append(
+            {
+                **common,
+                "knob": f"grid cells N (dt = {dt_fine:g})",
+                "knob_value": n,
+                "error": abs(t - t_ref_grid) / t_ref_grid if math.isfinite(t) else math.nan,
+                "cost": cost,
+                "is_default": n == study.n_cells,
+                "note": f"reference N = {n_ref} at the same dt: t = {t_ref_grid:.6g}",
+            }
+        )
+    for dt in sorted({*study.accuracy_dt_time_units, study.dt_time_units}, reverse=True):
         t, cost = _solve_time(model, Discretisation(study.radius, n_ref, dt), tunnel, s, w)
-        rows.append({**common, "knob": f"time step dt (N = {n_ref})", "knob_value": dt,
-                     "error": abs(t - t_ref) / t_ref if math.isfinite(t) else math.nan,
-                     "cost": cost, "is_default": dt == study.dt_time_units,
-                     "note": f"reference: Richardson dt -> 0 on N = {n_ref}: t = {t_ref:.6g}"})
+        rows.append(
+            {
+                **common,
+                "knob": f"time step dt (N = {n_ref})",
+                "knob_value": dt,
+                "error": abs(t - t_ref) / t_ref if math.isfinite(t) else math.nan,
+                "cost": cost,
+                "is_default": dt == study.dt_time_units,
+                "note": f"reference: Richardson dt -> 0 on N = {n_ref}: t = {t_ref:.6g}",
+            }
+        )
+    return rows
+
+
+def _loglog_slope(x, y) -> float:
+    return float(np.polyfit(np.log(x), np.log(y), 1)[0])
+
+
+def paper_rows(
+    study: MeanFieldStudy, push_summary: pd.DataFrame, grid: pd.DataFrame, scans: pd.DataFrame
+) -> list[Reproduced]:
+    """tangle's values and verdicts for the paper's Figure 4a/4b statements."""
+    push = push_summary.iloc[0]
+    h_push = study.push_radius / study.push_n_cells
+    rows = [
+        Reproduced(
+            "fig4a_push_blocked",
+            float(push["closest_approach"]),
+            h_push,
+            "agrees" if not push["passes_through"] and push["closest_approach"] > 0 else "differs",
+            "simulated",
+            f"closest centre distance (length units) of two clusters grown to "
+            f"{study.centre_fraction} "
+            f"phi_s at their centre; uncertainty: one push-grid cell",
+        )
+    ]
+    # tunnelling: every barrier below phi_max, on the grid and in the long scans
+    below = pd.concat([grid, scans])
+    below = below[below["barrier_density"] < study.phi_max]
+    long = scans[scans["barrier_density"] < study.phi_max]
+    failed = long[long["status"] != "traversed"]
+    lost = below[below["status"].isin(["underflow", "blocked"])]
+    short = grid[(grid["status"] == "not_reached") & (grid["barrier_density"] < study.phi_max)]
+    rows.append(
+        Reproduced(
+            "fig4a_tunnel",
+            f"{(long['status'] == 'traversed').sum()} of {len(long)} long-scan barriers traversed "
+            f"(sigma0 up to {long['barrier_density'].max():g})",
+            None,
+            "agrees" if failed.empty and lost.empty else "differs",
+            "simulated",
+            f"{len(short)} Figure 4b grid barriers not traversed within t_max = "
+            f"{study.t_max_time_units:g} (integration time, not a failure)",
+        )
+    )
+    # divergence in sigma0: local exponent d ln t / d ln(phi_max - sigma0) at the densest barriers
+    dens = scans[(scans["scan"] == "density") & (scans["status"] == "traversed")]
+    dens = dens.sort_values("barrier_density").tail(3)
+    gap = study.phi_max - dens["barrier_density"].to_numpy()
+    t = dens["traversal_time_units"].to_numpy()
+    if len(dens) == 3 and np.all(gap > 0):
+        exponent = _loglog_slope(gap, t)
+        spread = abs(_loglog_slope(gap[:2], t[:2]) - _loglog_slope(gap[1:], t[1:])) / 2
+        monotone = bool(np.all(np.diff(t) > 0))
+        lam = np.array([study.model.decay_length(s) for s in dens["barrier_density"]])
+        slope_b = float(np.polyfit(1 / lam, t, 1)[0])
+        rows.append(
+            Reproduced(
+                "fig4b_diverges_sigma",
+                exponent,
+                spread,
+                "agrees" if monotone and exponent < -0.25 else "differs",
+                "simulated",
+                f"t ~ (phi_max - sigma0)^exponent from sigma0 = "
+                f"{', '.join(f'{s:g}' for s in dens['barrier_density'])} (w = "
+                f"{study.divergence_width:g}; t = {', '.join(f'{x:.4g}' for x in t)} time units); "
+                f"mean-field expectation -1/2 (t - t0 ~ w/lambda, slope dt/d(1/lambda) = "
+                f"{slope_b:.3g}); uncertainty: half the spread of the two local slopes",
+            )
+        )
+    else:
+        rows.append(
+            Reproduced(
+                "fig4b_diverges_sigma",
+                "fewer than 3 traversed scan barriers",
+                None,
+                "not yet reproduced",
+                "simulated",
+            )
+        )
+    # width: finite and linear
+    wid = scans[(scans["scan"] == "width") & (scans["barrier_width"] > 0)]
+    if len(wid) < 3:
+        rows.append(Reproduced("fig4b_width", "fewer than 3 widths > 0 in the width scan", None,
+                               "not yet reproduced", "simulated"))
+    elif wid["status"].eq("traversed").all():
+        w, t = wid["barrier_width"].to_numpy(), wid["traversal_time_units"].to_numpy()
+        coef = np.polyfit(w, t, 1)
+        lam_w = study.model.decay_length(study.accuracy_density)
+        resid = float(np.max(np.abs(np.polyval(coef, w) - t) / t))
+        rows.append(
+            Reproduced(
+                "fig4b_width",
+                float(coef[0]),
+                None,
+                "agrees" if resid < 0.05 else "differs",
+                "simulated",
+                f"dt/dw (time units per unit width) at sigma0 = {study.accuracy_density:g}: finite "
+                f"and linear for w up to {w.max():g} (max relative residual {resid:.2%}); "
+                f"1/(K lambda) = {1 / (study.growth_rate * lam_w):.3g}",
+            )
+        )
+    else:
+        rows.append(
+            Reproduced(
+                "fig4b_width", "not all width-scan barriers traversed", None, "differs", "simulated"
+            )
+        )
+    threshold = float(push["push_through_threshold"])
+    tolerance = (1 - study.centre_fraction) * study.phi_s + 1e-9
+    rows.append(
+        Reproduced(
+            "fig4b_gray",
+            threshold,
+            None,
+            "agrees" if abs(threshold - (study.phi_max - study.phi_s)) <= tolerance else "differs",
+            "simulated",
+            f"densest square barrier that can be pushed through the grown cluster, phi_max - "
+            f"max(cluster); the paper's boundary phi_max - phi_s = {study.phi_max - study.phi_s:g} "
+            f"(the cluster is grown to {study.centre_fraction} phi_s)",
+        )
+    )
     return rows

@@ -6,10 +6,12 @@ paper's "distance 1 from the centre of the barrier"), of uniform density sigma0 
 entered into every sum of equation 1 but not evolving itself.
 
 Traversal time: the first time the cluster density at r = barrier_centre + w/2 + probe_offset (just
-beyond the barrier's far face) reaches threshold_fraction * phi_s. The default offset (0.05) and
-fraction (0.1) sit inside the depletion zone that an absorbing barrier leaves on its far side, so
-the threshold is reached for every sigma0 < phi_max. Normalised traversal time is t / t_max with
-t_max the total integration time (the paper's normalisation).
+beyond the barrier's far face) reaches threshold_fraction * phi_s. A dense barrier absorbs, so the
+far side keeps a depleted layer of width ~ sqrt(D0/K) next to it (at 0.05 beyond a sigma0 = 0.49
+barrier the steady density is ~0.12, below phi_s/2); the default offset (0.05) and fraction (0.1)
+put the threshold below that steady density, so it is reached for every sigma0 < phi_max.
+Normalised traversal time is t / t_max with t_max the total integration time (the paper's
+normalisation).
 
 Failure is reported, never a wrong time: status "blocked" when a barrier cell sits at phi_max
 (D = 0 there, nothing can pass: the exact answer is inf), "not_reached" when the probe stays below
@@ -26,6 +28,7 @@ import math
 import warnings
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 import pandas as pd
 
@@ -142,24 +145,29 @@ def traversal_table(
         )
     rho0 = np.ascontiguousarray(np.broadcast_to(seed, statics.shape))
     thresholds = np.full(len(cases), tunnel.threshold_fraction * model.phi_s)
+    # longest first (tunnelling time grows like w / lambda), handed out one case at a time
+    cost = [w / max(model.decay_length(s), 1e-300) for s, w in cases]
+    order = np.argsort(cost, kind="stable")[::-1]
     out = np.zeros((len(cases), 6))
     w_lo, w_hi = grid.laplacian_weights
-    _kernels.integrate_many(
-        rho0,
-        statics,
-        float(model.growth_rate),
-        float(model.diffusivity),
-        float(model.phi_s),
-        float(model.phi_max),
-        float(disc.dt_time_units),
-        float(disc.dt_min_time_units),
-        float(tunnel.t_max_time_units),
-        w_lo,
-        w_hi,
-        probes,
-        thresholds,
-        out,
-    )
+    with numba.parallel_chunksize(1):
+        _kernels.integrate_many(
+            rho0[order],
+            statics[order],
+            float(model.growth_rate),
+            float(model.diffusivity),
+            float(model.phi_s),
+            float(model.phi_max),
+            float(disc.dt_time_units),
+            float(disc.dt_min_time_units),
+            float(tunnel.t_max_time_units),
+            w_lo,
+            w_hi,
+            probes[order],
+            thresholds[order],
+            out,
+        )
+    out[order] = out.copy()
     rows = []
     for c, (s, w) in enumerate(cases):
         t_cross, _, n_steps, n_rejected, status, probe_end = out[c]

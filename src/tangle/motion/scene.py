@@ -104,7 +104,8 @@ def _no_collision() -> tuple:
     cells = np.zeros((1, 1, 1), dtype=np.uint8)
     grid = np.zeros((1, 1, 1))
     one = np.ones(3)
-    return (z3, start, z3, z1, start, z3, z1, cells, grid, one, one, z3, cells, one, one)
+    return (z3, start, z3, z1, start, z3, z1, start, z3, z1, cells, grid, one, one, z3, cells,
+            one, one)
 
 
 _NO_COLLISION = _no_collision()

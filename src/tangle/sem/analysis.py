@@ -33,15 +33,23 @@ class StackAnalysis:
     table: pd.DataFrame
 
 
-def analyse(image: np.ndarray, voxel_um, model: BondModel, chain: ChainParams,
-            geometry: BranchGeometryParams, seed: int = 0) -> StackAnalysis:
+def analyse(
+    image: np.ndarray,
+    voxel_um,
+    model: BondModel,
+    chain: ChainParams,
+    geometry: BranchGeometryParams,
+    seed: int = 0,
+) -> StackAnalysis:
     """Cells, bonds, branches, branch geometry and coordination numbers of one stack."""
     result = run_chain(image, voxel_um, model, chain, seed)
     cells_per_branch = np.bincount(result.branch, minlength=int(result.branch.max()) + 1)
     geoms = branch_geometries(result.branch_labels, cells_per_branch, voxel_um, geometry)
     if len(geoms) < 2:
-        raise ValueError(f"only {len(geoms)} branch(es) with >= {geometry.min_branch_cells} cells "
-                         "found: coordination numbers need at least two")
+        raise ValueError(
+            f"only {len(geoms)} branch(es) with >= {geometry.min_branch_cells} cells "
+            "found: coordination numbers need at least two"
+        )
     z = coordination(geoms, geometry.penetration_tol_um)
     return StackAnalysis(result, geoms, branch_table(geoms, z))
 
@@ -82,13 +90,18 @@ def entangled_selection(geoms: list[BranchGeometry], tol_um: float) -> pd.DataFr
 def coordination_summary(z: np.ndarray) -> dict:
     """Count, mean, sample sd, and shares with z >= 1 and z >= 2."""
     z = np.asarray(z, dtype=np.float64)
-    return {"branches": int(z.size), "mean_z": float(z.mean()),
-            "sd_z": float(z.std(ddof=1)) if z.size > 1 else float("nan"),
-            "share_z1": float(np.mean(z >= 1)), "share_z2": float(np.mean(z >= 2))}
+    return {
+        "branches": int(z.size),
+        "mean_z": float(z.mean()),
+        "sd_z": float(z.std(ddof=1)) if z.size > 1 else float("nan"),
+        "share_z1": float(np.mean(z >= 1)),
+        "share_z2": float(np.mean(z >= 2)),
+    }
 
 
-def evaluate(stack: SyntheticStack, model: BondModel, chain: ChainParams,
-             geometry: BranchGeometryParams) -> dict:
+def evaluate(
+    stack: SyntheticStack, model: BondModel, chain: ChainParams, geometry: BranchGeometryParams
+) -> dict:
     """Quality of the chain on one synthetic stack: cells, bonds, partition, coordination
     (recovered z of the predicted branch holding most of each true branch's cells), wall time."""
     t0 = time.perf_counter()
@@ -97,7 +110,11 @@ def evaluate(stack: SyntheticStack, model: BondModel, chain: ChainParams,
     res = found.chain
     match = match_cells(stack.labels, res.labels)
     min_vox = int(np.ceil(chain.segment.min_cell_volume_um3 / float(np.prod(stack.voxel_um))))
-    row = {"seconds": seconds, "voxels": int(stack.image.size), "voxel_um": float(stack.voxel_um[0])}
+    row = {
+        "seconds": seconds,
+        "voxels": int(stack.image.size),
+        "voxel_um": float(stack.voxel_um[0]),
+    }
     row.update(cell_scores(stack.labels, res.labels, min_vox))
     row.update(bond_scores(res.bonds, match, stack.bonds))
     row.update(partition_scores(stack.cells, match, res.branch))
@@ -115,9 +132,14 @@ def evaluate(stack: SyntheticStack, model: BondModel, chain: ChainParams,
         pb = int(np.bincount(hits).argmax())
         diffs.append(abs(pred_z[pb] - zt) if pb in pred_z else np.inf)
     diffs = np.asarray(diffs, dtype=np.float64)
-    row.update({"z_true_mean": float(np.mean(true_z)), "z_pred_mean": float(found.table.z.mean()),
-                "z_within_one_share": float(np.mean(diffs <= 1)),
-                "branches_analysed_true": len(true_geoms),
-                "branches_analysed_pred": len(found.geoms),
-                "partition_exact": bool(row["branches_exact_share"] == 1.0)})
+    row.update(
+        {
+            "z_true_mean": float(np.mean(true_z)),
+            "z_pred_mean": float(found.table.z.mean()),
+            "z_within_one_share": float(np.mean(diffs <= 1)),
+            "branches_analysed_true": len(true_geoms),
+            "branches_analysed_pred": len(found.geoms),
+            "partition_exact": bool(row["branches_exact_share"] == 1.0),
+        }
+    )
     return row

@@ -1,10 +1,11 @@
 """Mother-daughter bonds from scored contacts.
 
 Two logistic models, both fitted on synthetic ground truth (never by hand): ``pair`` gives the
-probability that a contact is an intact bond (symmetric features), ``direction`` the probability that
-its first cell is the mother. A directed edge a -> b weighs ``logit(p_pair) + log(2 p_dir)``; the
-maximum-weight branching (Edmonds) over edges of positive weight gives every cell at most one
-mother and makes the bonds a forest. Branches are the connected components of that forest.
+probability that a contact is an intact bond (symmetric features), ``direction`` the probability
+that its first cell is the mother. A directed edge a -> b weighs
+``logit(p_pair) + log(2 p_dir)``; the maximum-weight branching (Edmonds) over edges of positive
+weight gives every cell at most one mother and makes the bonds a forest. Branches are the
+connected components of that forest.
 """
 
 from __future__ import annotations
@@ -23,30 +24,44 @@ from tangle.sem.contacts import DIRECTION_FEATURES, PAIR_FEATURES
 
 @dataclass(frozen=True)
 class Logistic:
-    """L2-regularised logistic regression on standardised features."""
+    """L2-regularised logistic regression on standardised features ``z`` and, when
+    ``quadratic``, their squares (so a feature can favour a middle range, e.g. neck size)."""
 
     features: tuple[str, ...]
     mean: tuple[float, ...]
     scale: tuple[float, ...]
     coef: tuple[float, ...]
     intercept: float
+    quadratic: bool = False
 
     def __post_init__(self):
         k = len(self.features)
-        if not (len(self.mean) == len(self.scale) == len(self.coef) == k):
-            raise ValueError(f"mean, scale and coef must each have {k} entries ({self.features})")
+        if not (len(self.mean) == len(self.scale) == k):
+            raise ValueError(f"mean and scale must each have {k} entries ({self.features})")
+        if len(self.coef) != (2 * k if self.quadratic else k):
+            raise ValueError(f"coef must have {2 * k if self.quadratic else k} entries")
         if any(s <= 0 for s in self.scale):
             raise ValueError("scale entries must be > 0")
 
-    def log_odds(self, table: pd.DataFrame) -> np.ndarray:
+    def design(self, table: pd.DataFrame) -> np.ndarray:
         missing = [f for f in self.features if f not in table]
         if missing:
             raise ValueError(f"table lacks feature columns {missing}")
-        x = (table[list(self.features)].to_numpy(dtype=np.float64) - self.mean) / self.scale
-        return x @ np.asarray(self.coef) + self.intercept
+        z = (table[list(self.features)].to_numpy(dtype=np.float64) - self.mean) / self.scale
+        return np.hstack([z, z * z]) if self.quadratic else z
+
+    def log_odds(self, table: pd.DataFrame) -> np.ndarray:
+        return self.design(table) @ np.asarray(self.coef) + self.intercept
 
     @classmethod
-    def fit(cls, table: pd.DataFrame, truth, features: tuple[str, ...], l2: float = 1.0) -> Logistic:
+    def fit(
+        cls,
+        table: pd.DataFrame,
+        truth,
+        features: tuple[str, ...],
+        l2: float = 1.0,
+        quadratic: bool = False,
+    ) -> Logistic:
         """Maximum penalised likelihood (``l2`` on the standardised coefficients)."""
         y = np.asarray(truth, dtype=np.float64)
         if y.shape != (len(table),) or not np.all((y == 0) | (y == 1)):
@@ -59,7 +74,14 @@ class Logistic:
         mean = x.mean(0)
         sd = x.std(0)
         scale = np.where(sd > 1e-12, sd, 1.0)
-        z = (x - mean) / scale
+        z = cls(
+            tuple(features),
+            tuple(mean),
+            tuple(scale),
+            (0.0,) * (2 * len(features) if quadratic else len(features)),
+            0.0,
+            quadratic,
+        ).design(table)
 
         def loss(w):
             t = z @ w[:-1] + w[-1]
@@ -68,7 +90,9 @@ class Logistic:
             return np.sum(np.logaddexp(0.0, t) - y * t) + 0.5 * l2 * np.sum(w[:-1] ** 2), grad
 
         w = minimize(loss, np.zeros(z.shape[1] + 1), jac=True, method="L-BFGS-B").x
-        return cls(tuple(features), tuple(mean), tuple(scale), tuple(w[:-1]), float(w[-1]))
+        return cls(
+            tuple(features), tuple(mean), tuple(scale), tuple(w[:-1]), float(w[-1]), quadratic
+        )
 
 
 @dataclass(frozen=True)
@@ -87,13 +111,20 @@ class BondModel:
         log_p_ab = -np.logaddexp(0.0, -t)
         log_p_ba = -np.logaddexp(0.0, t)
         a, b = pairs["a"].to_numpy(np.int64), pairs["b"].to_numpy(np.int64)
-        return pd.DataFrame({"mother": np.concatenate([a, b]), "child": np.concatenate([b, a]),
-                             "weight": np.concatenate([w_pair + np.log(2.0) + log_p_ab,
-                                                       w_pair + np.log(2.0) + log_p_ba])})
+        return pd.DataFrame(
+            {
+                "mother": np.concatenate([a, b]),
+                "child": np.concatenate([b, a]),
+                "weight": np.concatenate(
+                    [w_pair + np.log(2.0) + log_p_ab, w_pair + np.log(2.0) + log_p_ba]
+                ),
+            }
+        )
 
     def save(self, path: str | Path) -> None:
-        Path(path).write_text(json.dumps({k: _as_dict(getattr(self, k))
-                                          for k in ("pair", "direction")}, indent=1))
+        Path(path).write_text(
+            json.dumps({k: _as_dict(getattr(self, k)) for k in ("pair", "direction")}, indent=1)
+        )
 
     @classmethod
     def load(cls, path: str | Path) -> BondModel:
@@ -101,21 +132,37 @@ class BondModel:
         if not path.is_file():
             raise FileNotFoundError(f"bond model {path} does not exist")
         d = json.loads(path.read_text())
-        return cls(*(Logistic(tuple(d[k]["features"]), tuple(d[k]["mean"]), tuple(d[k]["scale"]),
-                              tuple(d[k]["coef"]), float(d[k]["intercept"]))
-                     for k in ("pair", "direction")))
+        return cls(
+            *(
+                Logistic(
+                    tuple(d[k]["features"]),
+                    tuple(d[k]["mean"]),
+                    tuple(d[k]["scale"]),
+                    tuple(d[k]["coef"]),
+                    float(d[k]["intercept"]),
+                    bool(d[k]["quadratic"]),
+                )
+                for k in ("pair", "direction")
+            )
+        )
 
 
 def _as_dict(m: Logistic) -> dict:
-    return {"features": list(m.features), "mean": list(m.mean), "scale": list(m.scale),
-            "coef": list(m.coef), "intercept": m.intercept}
+    return {
+        "features": list(m.features),
+        "mean": list(m.mean),
+        "scale": list(m.scale),
+        "coef": list(m.coef),
+        "intercept": m.intercept,
+        "quadratic": m.quadratic,
+    }
 
 
 def fit_bond_model(pairs: pd.DataFrame, bonded, a_is_mother, l2: float = 1.0) -> BondModel:
     """Fit both models: ``bonded`` (0/1 per contact) on all contacts, ``a_is_mother`` (0/1) on the
     bonded ones."""
     bonded = np.asarray(bonded, dtype=bool)
-    pair = Logistic.fit(pairs, bonded, PAIR_FEATURES, l2)
+    pair = Logistic.fit(pairs, bonded, PAIR_FEATURES, l2, quadratic=True)
     direction = Logistic.fit(pairs[bonded], np.asarray(a_is_mother)[bonded], DIRECTION_FEATURES, l2)
     return BondModel(pair, direction)
 
@@ -124,13 +171,18 @@ def optimal_bonds(edges: pd.DataFrame) -> pd.DataFrame:
     """Maximum-weight branching over edges of positive weight: (mother, child, weight)."""
     g = nx.DiGraph()
     keep = edges["weight"].to_numpy() > 0
-    for m, c, w in zip(edges["mother"].to_numpy()[keep], edges["child"].to_numpy()[keep],
-                       edges["weight"].to_numpy()[keep], strict=True):
+    for m, c, w in zip(
+        edges["mother"].to_numpy()[keep],
+        edges["child"].to_numpy()[keep],
+        edges["weight"].to_numpy()[keep],
+        strict=True,
+    ):
         g.add_edge(int(m), int(c), weight=float(w))
     tree = nx.maximum_branching(g, attr="weight")
     rows = [(m, c, g[m][c]["weight"]) for m, c in tree.edges()]
     return pd.DataFrame(rows, columns=["mother", "child", "weight"]).sort_values(
-        ["mother", "child"], ignore_index=True)
+        ["mother", "child"], ignore_index=True
+    )
 
 
 def branches(n_cells: int, bonds: pd.DataFrame) -> np.ndarray:

@@ -21,7 +21,8 @@ from tangle.sem.segment import check_voxel
 
 @dataclass(frozen=True)
 class BranchGeometryParams:
-    """Remesh grid (um), alpha radius (um), hull penetration tolerance (um), smallest branch kept."""
+    """Remesh grid (um), alpha radius (um), hull penetration tolerance (um), smallest branch
+    kept (cells)."""
 
     remesh_um: float = 1.0
     alpha_um: float = 3.0
@@ -50,7 +51,9 @@ class BranchGeometry:
     alpha_volume_um3: float
 
 
-def surface(mask: np.ndarray, voxel_um, remesh_um: float, origin_um=(0.0, 0.0, 0.0)) -> trimesh.Trimesh:
+def surface(
+    mask: np.ndarray, voxel_um, remesh_um: float, origin_um=(0.0, 0.0, 0.0)
+) -> trimesh.Trimesh:
     """Watertight marching-cubes surface of a boolean mask (voxel 0 centred at ``origin_um``),
     sampled every ``remesh_um / voxel`` voxels (at least 1)."""
     voxel = check_voxel(voxel_um)
@@ -58,22 +61,28 @@ def surface(mask: np.ndarray, voxel_um, remesh_um: float, origin_um=(0.0, 0.0, 0
         raise ValueError("mask is empty: no surface")
     step = max(1, int(round(remesh_um / float(voxel.min()))))
     padded = np.pad(mask.astype(np.float32), step + 1)
-    v, f, _, _ = marching_cubes(padded, level=0.5, spacing=tuple(voxel), step_size=step,
-                                allow_degenerate=False)
+    v, f, _, _ = marching_cubes(
+        padded, level=0.5, spacing=tuple(voxel), step_size=step, allow_degenerate=False
+    )
     v = v - (step + 1) * voxel + np.asarray(origin_um, dtype=np.float64)
     mesh = trimesh.Trimesh(v, f, process=True)
     mesh.fix_normals()
     return mesh
 
 
-def branch_geometries(branch_labels: np.ndarray, cells_per_branch: np.ndarray, voxel_um,
-                      params: BranchGeometryParams) -> list[BranchGeometry]:
+def branch_geometries(
+    branch_labels: np.ndarray, cells_per_branch: np.ndarray, voxel_um, params: BranchGeometryParams
+) -> list[BranchGeometry]:
     """Geometry of every branch (label b + 1 in ``branch_labels``) with at least
     ``min_branch_cells`` cells (``cells_per_branch[b]``)."""
     voxel = check_voxel(voxel_um)
     out = []
     for b, sl in enumerate(ndimage.find_objects(branch_labels)):
-        if sl is None or b >= len(cells_per_branch) or cells_per_branch[b] < params.min_branch_cells:
+        if (
+            sl is None
+            or b >= len(cells_per_branch)
+            or cells_per_branch[b] < params.min_branch_cells
+        ):
             continue
         origin = np.array([s.start for s in sl]) * voxel
         mesh = surface(branch_labels[sl] == b + 1, voxel, params.remesh_um, origin)
@@ -102,16 +111,19 @@ def coordination(geoms: list[BranchGeometry], tol_um: float) -> np.ndarray:
 
 def branch_table(geoms: list[BranchGeometry], z: np.ndarray) -> pd.DataFrame:
     """One row per branch: cells, surface volume and area, hull and alpha-shape volume, z."""
-    return pd.DataFrame({
-        "branch": [g.branch for g in geoms], "cells": [g.cells for g in geoms],
-        "volume_um3": [float(g.mesh.volume) for g in geoms],
-        "area_um2": [float(g.mesh.area) for g in geoms],
-        "watertight": [bool(g.mesh.is_watertight) for g in geoms],
-        "vertices": [len(g.mesh.vertices) for g in geoms],
-        "hull_volume_um3": [g.hull.volume for g in geoms],
-        "alpha_volume_um3": [g.alpha_volume_um3 for g in geoms],
-        "z": np.asarray(z, dtype=np.int64),
-    })
+    return pd.DataFrame(
+        {
+            "branch": [g.branch for g in geoms],
+            "cells": [g.cells for g in geoms],
+            "volume_um3": [float(g.mesh.volume) for g in geoms],
+            "area_um2": [float(g.mesh.area) for g in geoms],
+            "watertight": [bool(g.mesh.is_watertight) for g in geoms],
+            "vertices": [len(g.mesh.vertices) for g in geoms],
+            "hull_volume_um3": [g.hull.volume for g in geoms],
+            "alpha_volume_um3": [g.alpha_volume_um3 for g in geoms],
+            "z": np.asarray(z, dtype=np.int64),
+        }
+    )
 
 
 def write_meshes(geoms: list[BranchGeometry], folder: str | Path) -> list[Path]:

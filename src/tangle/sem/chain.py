@@ -49,8 +49,9 @@ def candidate_pairs(image: np.ndarray, voxel_um, params: ChainParams, seed: int 
     return seg.labels, shapes, pair_features(table, shapes)
 
 
-def run_chain(image: np.ndarray, voxel_um, model: BondModel, params: ChainParams,
-              seed: int = 0) -> ChainResult:
+def run_chain(
+    image: np.ndarray, voxel_um, model: BondModel, params: ChainParams, seed: int = 0
+) -> ChainResult:
     """Segment ``image`` and decide bonds and branches with the calibrated ``model``."""
     labels, shapes, pairs = candidate_pairs(image, voxel_um, params, seed)
     bonds = optimal_bonds(model.edge_weights(pairs))
@@ -70,5 +71,6 @@ def calibrate(stacks: list[SyntheticStack], params: ChainParams, l2: float = 1.0
         tables.append(pairs)
         bonded.append(b)
         a_mother.append(am)
-    return fit_bond_model(pd.concat(tables, ignore_index=True), np.concatenate(bonded),
-                          np.concatenate(a_mother), l2)
+    return fit_bond_model(
+        pd.concat(tables, ignore_index=True), np.concatenate(bonded), np.concatenate(a_mother), l2
+    )

@@ -42,7 +42,9 @@ class ClusterParams:
         if self.volume_sd_um3 >= self.volume_um3:
             raise ValueError(f"volume_sd_um3={self.volume_sd_um3} must be < volume_um3")
         if not 1.0 <= self.aspect_ratio_min <= self.aspect_ratio:
-            raise ValueError(f"aspect_ratio_min={self.aspect_ratio_min} must be in [1, aspect_ratio]")
+            raise ValueError(
+                f"aspect_ratio_min={self.aspect_ratio_min} must be in [1, aspect_ratio]"
+            )
         if self.aspect_ratio_sd < 0:
             raise ValueError(f"aspect_ratio_sd={self.aspect_ratio_sd} must be >= 0")
         if not 0.0 <= self.first_bud_pole_prob <= 1.0:
@@ -134,7 +136,9 @@ def unit_ball_probe(count: int = 96) -> np.ndarray:
     k = np.arange(count, dtype=np.float64) + 0.5
     polar = np.arccos(1.0 - 2.0 * k / count)
     azim = np.pi * (1.0 + 5.0**0.5) * k
-    surface = np.stack([np.cos(polar), np.sin(polar) * np.cos(azim), np.sin(polar) * np.sin(azim)], 1)
+    surface = np.stack(
+        [np.cos(polar), np.sin(polar) * np.cos(azim), np.sin(polar) * np.sin(azim)], 1
+    )
     axis = np.zeros((7, 3))
     axis[:, 0] = np.linspace(-0.9, 0.9, 7)
     return np.ascontiguousarray(np.concatenate([surface, axis]))
@@ -177,8 +181,21 @@ def grow(
     def fits(c, u, a, b, skip):
         if np.any(c < 0) or np.any(c >= box_um):
             return False
-        return not spheroid_overlaps(c, u, a, b, n, centre, axis, half_length, half_width, n, skip,
-                                     probe, params.overlap_shrink)
+        return not spheroid_overlaps(
+            c,
+            u,
+            a,
+            b,
+            n,
+            centre,
+            axis,
+            half_length,
+            half_width,
+            n,
+            skip,
+            probe,
+            params.overlap_shrink,
+        )
 
     for f in range(n_founders):
         for _ in range(50):
@@ -211,8 +228,14 @@ def grow(
             exclusion = params.scar_exclusion_um * (2.0 * half_width[m]) / d_ref
             a, b = _draw_shape(rng, params)
             for _attempt in range(params.bud_attempts):
-                point, normal = _bud_site(centre[m], axis[m], half_length[m], half_width[m],
-                                          polar, rng.uniform(0.0, 2.0 * np.pi))
+                point, normal = _bud_site(
+                    centre[m],
+                    axis[m],
+                    half_length[m],
+                    half_width[m],
+                    polar,
+                    rng.uniform(0.0, 2.0 * np.pi),
+                )
                 if any(np.linalg.norm(point - s) < exclusion for s in scars[m]):
                     continue
                 c = point + (a - params.neck_overlap_um) * normal
@@ -228,11 +251,21 @@ def grow(
                     break
         if not budded or total >= target_volume_um3 or n >= cap:
             break
-    return Cells(centre[:n].copy(), axis[:n].copy(), half_length[:n].copy(), half_width[:n].copy(),
-                 mother[:n].copy(), site[:n].copy(), np.zeros(n, dtype=bool), cluster[:n].copy())
+    return Cells(
+        centre[:n].copy(),
+        axis[:n].copy(),
+        half_length[:n].copy(),
+        half_width[:n].copy(),
+        mother[:n].copy(),
+        site[:n].copy(),
+        np.zeros(n, dtype=bool),
+        cluster[:n].copy(),
+    )
 
 
-def fracture(cells: Cells, rng: np.random.Generator, branch_cells: float, spread: float = 0.5) -> None:
+def fracture(
+    cells: Cells, rng: np.random.Generator, branch_cells: float, spread: float = 0.5
+) -> None:
     """Break bonds so every tree falls into branches of about ``branch_cells`` cells (in place).
 
     Post-order over each tree: once a subtree holds at least its drawn target size (uniform in

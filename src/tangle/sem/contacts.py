@@ -12,9 +12,18 @@ import numpy as np
 import pandas as pd
 from skimage.segmentation import expand_labels
 
-PAIR_FEATURES = ("sqrt_area_um", "sqrt_direct_um", "brightness", "direct_brightness", "gap_share",
-                 "pole_align_max", "pole_align_min", "mother_pole_of_max")
-DIRECTION_FEATURES = ("d_child_pole", "d_child_align", "log_volume_ratio")
+PAIR_FEATURES = (
+    "sqrt_area_um",
+    "sqrt_direct_um",
+    "brightness",
+    "direct_brightness",
+    "gap_share",
+    "pole_align_max",
+    "pole_align_min",
+    "mother_pole_of_max",
+    "normal_align_of_max",
+)
+DIRECTION_FEATURES = ("d_child_pole", "d_child_align", "d_normal_align", "log_volume_ratio")
 
 
 def cell_shapes(labels: np.ndarray, voxel_um: np.ndarray) -> pd.DataFrame:
@@ -38,18 +47,26 @@ def cell_shapes(labels: np.ndarray, voxel_um: np.ndarray) -> pd.DataFrame:
             cov[:, p, q] = cov[:, q, p] = m - mean[:, p] * mean[:, q]
     w, v = np.linalg.eigh(cov[1:])
     axis = v[:, :, 2]
-    return pd.DataFrame({
-        "label": np.arange(1, n + 1), "voxels": counts[1:].astype(np.int64),
-        "volume_um3": counts[1:] * float(np.prod(voxel_um)),
-        "z_um": mean[1:, 0], "y_um": mean[1:, 1], "x_um": mean[1:, 2],
-        "axis_z": axis[:, 0], "axis_y": axis[:, 1], "axis_x": axis[:, 2],
-        "half_length_um": np.sqrt(5.0 * np.maximum(w[:, 2], 0.0)),
-        "half_width_um": np.sqrt(5.0 * np.maximum(w[:, 1], 0.0)),
-    })
+    return pd.DataFrame(
+        {
+            "label": np.arange(1, n + 1),
+            "voxels": counts[1:].astype(np.int64),
+            "volume_um3": counts[1:] * float(np.prod(voxel_um)),
+            "z_um": mean[1:, 0],
+            "y_um": mean[1:, 1],
+            "x_um": mean[1:, 2],
+            "axis_z": axis[:, 0],
+            "axis_y": axis[:, 1],
+            "axis_x": axis[:, 2],
+            "half_length_um": np.sqrt(5.0 * np.maximum(w[:, 2], 0.0)),
+            "half_width_um": np.sqrt(5.0 * np.maximum(w[:, 1], 0.0)),
+        }
+    )
 
 
-def contacts(labels: np.ndarray, smooth: np.ndarray, wall_level: float, voxel_um,
-             reach_um: float = 0.75) -> pd.DataFrame:
+def contacts(
+    labels: np.ndarray, smooth: np.ndarray, wall_level: float, voxel_um, reach_um: float = 0.75
+) -> pd.DataFrame:
     """Undirected contacts (``a < b``) between labels within ``2 * reach_um`` of each other.
 
     Columns: ``faces`` (interface voxel faces), ``area_um2``, ``brightness`` (mean smoothed
@@ -76,23 +93,55 @@ def contacts(labels: np.ndarray, smooth: np.ndarray, wall_level: float, voxel_um
         bright = 0.5 * (smooth[tuple(lo)][m] + smooth[tuple(hi)][m])
         pos = (idx + 0.5 * np.eye(3)[ax]) * voxel
         face = float(np.prod(voxel) / voxel[ax])
-        parts.append(pd.DataFrame({
-            "a": np.minimum(la, lb), "b": np.maximum(la, lb), "face_um2": face,
-            "bright": bright, "gap": gap, "z": pos[:, 0], "y": pos[:, 1], "x": pos[:, 2]}))
+        parts.append(
+            pd.DataFrame(
+                {
+                    "a": np.minimum(la, lb),
+                    "b": np.maximum(la, lb),
+                    "face_um2": face,
+                    "bright": bright,
+                    "gap": gap,
+                    "z": pos[:, 0],
+                    "y": pos[:, 1],
+                    "x": pos[:, 2],
+                }
+            )
+        )
     if not parts:
-        return pd.DataFrame(columns=["a", "b", "faces", "area_um2", "brightness", "gap_share",
-                                     "z_um", "y_um", "x_um", "direct_area_um2",
-                                     "direct_brightness"], dtype=np.float64)
+        return pd.DataFrame(
+            columns=[
+                "a",
+                "b",
+                "faces",
+                "area_um2",
+                "brightness",
+                "gap_share",
+                "z_um",
+                "y_um",
+                "x_um",
+                "direct_area_um2",
+                "direct_brightness",
+            ],
+            dtype=np.float64,
+        )
     df = pd.concat(parts, ignore_index=True)
     g = df.groupby(["a", "b"], sort=True)
     direct = df[df.gap == 0].groupby(["a", "b"], sort=True)
-    out = pd.DataFrame({
-        "faces": g.size(), "area_um2": g["face_um2"].sum(),
-        "brightness": g["bright"].mean() / wall_level, "gap_share": g["gap"].mean(),
-        "z_um": g["z"].mean(), "y_um": g["y"].mean(), "x_um": g["x"].mean()})
+    out = pd.DataFrame(
+        {
+            "faces": g.size(),
+            "area_um2": g["face_um2"].sum(),
+            "brightness": g["bright"].mean() / wall_level,
+            "gap_share": g["gap"].mean(),
+            "z_um": g["z"].mean(),
+            "y_um": g["y"].mean(),
+            "x_um": g["x"].mean(),
+        }
+    )
     out["direct_area_um2"] = direct["face_um2"].sum().reindex(out.index, fill_value=0.0)
-    out["direct_brightness"] = (direct["bright"].mean() / wall_level).reindex(out.index,
-                                                                                fill_value=0.0)
+    out["direct_brightness"] = (direct["bright"].mean() / wall_level).reindex(
+        out.index, fill_value=0.0
+    )
     return out.reset_index()
 
 
@@ -105,13 +154,28 @@ def _pole(cell: pd.DataFrame, p: np.ndarray):
     return axial / np.maximum(cell["half_length_um"].to_numpy(), 1e-9), axial / dist
 
 
+def _normal_align(mother: pd.DataFrame, child: pd.DataFrame, p: np.ndarray) -> np.ndarray:
+    """|cos| between the child's long axis and the mother's spheroid normal at p (daughters bud
+    along the mother's surface normal)."""
+    axis = mother[["axis_z", "axis_y", "axis_x"]].to_numpy()
+    off = p - mother[["z_um", "y_um", "x_um"]].to_numpy()
+    s = np.einsum("ij,ij->i", off, axis)
+    radial = off - s[:, None] * axis
+    a = np.maximum(mother["half_length_um"].to_numpy(), 1e-9)
+    b = np.maximum(mother["half_width_um"].to_numpy(), 1e-9)
+    normal = s[:, None] / (a * a)[:, None] * axis + radial / (b * b)[:, None]
+    normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-12)
+    return np.abs(np.einsum("ij,ij->i", normal, child[["axis_z", "axis_y", "axis_x"]].to_numpy()))
+
+
 def pair_features(contact_table: pd.DataFrame, shapes: pd.DataFrame) -> pd.DataFrame:
     """Contacts with :data:`PAIR_FEATURES` (symmetric in the two cells) and
     :data:`DIRECTION_FEATURES` (differences "b as child" minus "a as child", so positive values
     say a is the mother).
 
     A daughter meets its mother at its own pole along its long axis (``child_pole`` near 1,
-    ``child_align`` near 1); ``pole_align`` is their product for either cell as the child.
+    ``child_align`` near 1) with its long axis along the mother's surface normal there
+    (``normal_align``); ``pole_align`` is pole times align for either cell as the child.
     """
     s = shapes.set_index("label")
     a = s.loc[contact_table["a"].to_numpy()]
@@ -126,8 +190,12 @@ def pair_features(contact_table: pd.DataFrame, shapes: pd.DataFrame) -> pd.DataF
     out["pole_align_max"] = np.maximum(pa_a, pa_b)
     out["pole_align_min"] = np.minimum(pa_a, pa_b)
     out["mother_pole_of_max"] = np.where(pa_b >= pa_a, pole_a, pole_b)
+    na_b, na_a = _normal_align(a, b, p), _normal_align(b, a, p)  # b as child, a as child
+    out["normal_align_of_max"] = np.where(pa_b >= pa_a, na_b, na_a)
+    out["d_normal_align"] = na_b - na_a
     out["d_child_pole"] = pole_b - pole_a
     out["d_child_align"] = align_b - align_a
-    out["log_volume_ratio"] = np.log(np.maximum(b["volume_um3"].to_numpy(), 1e-9)
-                                     / np.maximum(a["volume_um3"].to_numpy(), 1e-9))
+    out["log_volume_ratio"] = np.log(
+        np.maximum(b["volume_um3"].to_numpy(), 1e-9) / np.maximum(a["volume_um3"].to_numpy(), 1e-9)
+    )
     return out

@@ -37,8 +37,9 @@ def open_input(settings: SemSettings, path: str | Path) -> Stack:
     return read_stack(path, settings.voxel_um or None, settings.dataset or None)
 
 
-def write_synthetic(settings: SemSettings, seed: int, image_path, labels_path, cells_csv,
-                    bonds_csv) -> dict:
+def write_synthetic(
+    settings: SemSettings, seed: int, image_path, labels_path, cells_csv, bonds_csv
+) -> dict:
     """Generate the default synthetic stack; write image and ground-truth labels (Zarr) and the
     ground-truth cell and bond tables. Returns a summary for provenance."""
     params = settings.synthetic()
@@ -48,21 +49,27 @@ def write_synthetic(settings: SemSettings, seed: int, image_path, labels_path, c
         arr[...] = data
     stack.cells.to_csv(cells_csv, index=False)
     stack.bonds.to_csv(bonds_csv, index=False)
-    return {"cells": len(stack.cells), "bonds": len(stack.bonds),
-            "broken": int(stack.bonds.broken.sum()), "branches": int(stack.cells.branch.nunique()),
-            "packing": stack.packing}
+    return {
+        "cells": len(stack.cells),
+        "bonds": len(stack.bonds),
+        "broken": int(stack.bonds.broken.sum()),
+        "branches": int(stack.cells.branch.nunique()),
+        "packing": stack.packing,
+    }
 
 
 def _calibration_params(settings: SemSettings, voxel_um) -> SyntheticParams:
-    return dataclasses.replace(settings.synthetic(settings.calibration_side_um),
-                               voxel_um=tuple(float(v) for v in voxel_um))
+    return dataclasses.replace(
+        settings.synthetic(settings.calibration_side_um), voxel_um=tuple(float(v) for v in voxel_um)
+    )
 
 
 def calibrate_model(settings: SemSettings, seed: int, voxel_um) -> BondModel:
     """Fit the bond model on ``calibration_stacks`` synthetic stacks at the input's voxel size."""
     params = _calibration_params(settings, voxel_um)
-    stacks = [generate(params, seed, i, SCENE_CALIBRATION)
-              for i in range(settings.calibration_stacks)]
+    stacks = [
+        generate(params, seed, i, SCENE_CALIBRATION) for i in range(settings.calibration_stacks)
+    ]
     return calibrate(stacks, settings.chain())
 
 
@@ -71,8 +78,9 @@ def branches_step(settings: SemSettings, seed: int, stack: Stack, model: BondMod
 
     Returns (cells, bonds, branches, coordination, selection) tables; meshes go to ``mesh_dir``.
     """
-    found = analyse(stack.read(), stack.voxel_um, model, settings.chain(), settings.geometry(),
-                    seed)
+    found = analyse(
+        stack.read(), stack.voxel_um, model, settings.chain(), settings.geometry(), seed
+    )
     write_meshes(found.geoms, mesh_dir)
     res = found.chain
     cells = res.shapes.assign(branch=res.branch)
@@ -82,7 +90,9 @@ def branches_step(settings: SemSettings, seed: int, stack: Stack, model: BondMod
     return cells, res.bonds, found.table, coordination, selection
 
 
-def quality_step(settings: SemSettings, seed: int, replicate: int, model: BondModel) -> pd.DataFrame:
+def quality_step(
+    settings: SemSettings, seed: int, replicate: int, model: BondModel
+) -> pd.DataFrame:
     """Quality of the chain on quality stack ``replicate`` (one row)."""
     params = _calibration_params(settings, (settings.synthetic_voxel_um,) * 3)
     stack = generate(params, seed, replicate, SCENE_QUALITY)
@@ -99,8 +109,13 @@ def accuracy_rows(settings: SemSettings, seed: int) -> list[dict]:
         default = bool(np.isclose(v, settings.synthetic_voxel_um))
         t0 = time.perf_counter()
         try:
-            model = calibrate([generate(params, seed, i, SCENE_CALIBRATION)
-                               for i in range(settings.calibration_stacks)], settings.chain())
+            model = calibrate(
+                [
+                    generate(params, seed, i, SCENE_CALIBRATION)
+                    for i in range(settings.calibration_stacks)
+                ],
+                settings.chain(),
+            )
             stack = generate(params, seed, 0, SCENE_ACCURACY)
             t0 = time.perf_counter()
             row = evaluate(stack, model, settings.chain(), settings.geometry())
@@ -109,15 +124,25 @@ def accuracy_rows(settings: SemSettings, seed: int) -> list[dict]:
             note = f"failed at {v:g} um: {err}"
         else:
             error = max(1.0 - row["ari"], 0.0)
-            note = (f"synthetic {settings.accuracy_side_um:g} um block; branches exact "
-                    f"{row['branches_exact_share']:.2f}, bond precision "
-                    f"{row['bond_precision']:.2f}, recall {row['bond_recall']:.2f}, "
-                    f"AP50 {row['ap50']:.2f}")
-        rows.append({"panel": "segmentation", "knob": "voxel size (um)", "knob_value": float(v),
-                     "error": error, "error_label": "1 - adjusted Rand index of the branch partition",
-                     "cost": time.perf_counter() - t0,
-                     "cost_label": "wall time per stack, chain + geometry (s)",
-                     "is_default": default, "note": note})
+            note = (
+                f"synthetic {settings.accuracy_side_um:g} um block; branches exact "
+                f"{row['branches_exact_share']:.2f}, bond precision "
+                f"{row['bond_precision']:.2f}, recall {row['bond_recall']:.2f}, "
+                f"AP50 {row['ap50']:.2f}"
+            )
+        rows.append(
+            {
+                "panel": "segmentation",
+                "knob": "voxel size (um)",
+                "knob_value": float(v),
+                "error": error,
+                "error_label": "1 - adjusted Rand index of the branch partition",
+                "cost": time.perf_counter() - t0,
+                "cost_label": "wall time per stack, chain + geometry (s)",
+                "is_default": default,
+                "note": note,
+            }
+        )
     return rows
 
 
@@ -125,17 +150,30 @@ def paper_rows(coordination: pd.DataFrame, synthetic: bool) -> list[Reproduced]:
     """Rows for Figure 2f: branch count, mean z (sd), shares with z >= 1 and z >= 2."""
     s = coordination_summary(coordination.z.to_numpy())
     source = "synthetic" if synthetic else "user data"
-    note = ("synthetic stack: its branches are generated, so agreement is not expected"
-            if synthetic else "user stack")
+    note = (
+        "synthetic stack: its branches are generated, so agreement is not expected"
+        if synthetic
+        else "user stack"
+    )
     rows = []
-    for key, value, unc in (("fig2f_n_branches", s["branches"], None),
-                            ("fig2f_mean_z", s["mean_z"], s["sd_z"]),
-                            ("fig2f_share_z2", s["share_z2"], None),
-                            ("fig2f_all_z1", s["share_z1"], None)):
+    for key, value, unc in (
+        ("fig2f_n_branches", s["branches"], None),
+        ("fig2f_mean_z", s["mean_z"], s["sd_z"]),
+        ("fig2f_share_z2", s["share_z2"], None),
+        ("fig2f_all_z1", s["share_z1"], None),
+    ):
         rep = REPORTED_BY_KEY[key]
-        verdict = verdict_numbers(float(rep.value), rep.uncertainty, float(value), unc,
-                                  rel_tol=0.05)
-        rows.append(Reproduced(key, float(value), unc, verdict, source,
-                               note + ("; uncertainty = sd over branches" if unc else "")))
+        verdict = verdict_numbers(
+            float(rep.value), rep.uncertainty, float(value), unc, rel_tol=0.05
+        )
+        rows.append(
+            Reproduced(
+                key,
+                float(value),
+                unc,
+                verdict,
+                source,
+                note + ("; uncertainty = sd over branches" if unc else ""),
+            )
+        )
     return rows
-

@@ -14,8 +14,9 @@ def overlap_matrix(truth: np.ndarray, pred: np.ndarray) -> sparse.csr_matrix:
     """Voxel counts of (true label, predicted label) pairs, label 0 included."""
     t = truth.ravel().astype(np.int64)
     p = pred.ravel().astype(np.int64)
-    return sparse.coo_matrix((np.ones(t.size, dtype=np.int64), (t, p)),
-                             shape=(int(t.max()) + 1, int(p.max()) + 1)).tocsr()
+    return sparse.coo_matrix(
+        (np.ones(t.size, dtype=np.int64), (t, p)), shape=(int(t.max()) + 1, int(p.max()) + 1)
+    ).tocsr()
 
 
 def match_cells(truth: np.ndarray, pred: np.ndarray) -> pd.DataFrame:
@@ -54,8 +55,16 @@ def cell_scores(truth: np.ndarray, pred: np.ndarray, min_true_voxels: int) -> di
     are, _, _ = adapted_rand_error(truth, pred)
     split, merge = variation_of_information(truth, pred)
     ap, tp, fp, fn = average_precision(truth, pred, min_true_voxels)
-    return {"adapted_rand_error": float(are), "vi_split": float(split), "vi_merge": float(merge),
-            "vi": float(split + merge), "ap50": ap, "cells_tp": tp, "cells_fp": fp, "cells_fn": fn}
+    return {
+        "adapted_rand_error": float(are),
+        "vi_split": float(split),
+        "vi_merge": float(merge),
+        "vi": float(split + merge),
+        "ap50": ap,
+        "cells_tp": tp,
+        "cells_fp": fp,
+        "cells_fn": fn,
+    }
 
 
 def pair_truth(pairs: pd.DataFrame, match: pd.DataFrame, true_bonds: pd.DataFrame):
@@ -74,13 +83,19 @@ def pair_truth(pairs: pd.DataFrame, match: pd.DataFrame, true_bonds: pd.DataFram
 def bond_scores(pred_bonds: pd.DataFrame, match: pd.DataFrame, true_bonds: pd.DataFrame) -> dict:
     """Undirected precision and recall of predicted bonds against intact true bonds."""
     to_true = dict(zip(match.label, match.true_label, strict=True))
-    pred = {frozenset((to_true.get(m, 0), to_true.get(c, 0)))
-            for m, c in zip(pred_bonds.mother, pred_bonds.child, strict=True)}
+    pred = {
+        frozenset((to_true.get(m, 0), to_true.get(c, 0)))
+        for m, c in zip(pred_bonds.mother, pred_bonds.child, strict=True)
+    }
     intact = true_bonds[~true_bonds.broken.astype(bool)]
     true = {frozenset((m + 1, d + 1)) for m, d in zip(intact.mother, intact.daughter, strict=True)}
     tp = len(pred & true)
-    return {"bond_precision": tp / max(len(pred), 1), "bond_recall": tp / max(len(true), 1),
-            "bonds_true": len(true), "bonds_pred": len(pred)}
+    return {
+        "bond_precision": tp / max(len(pred), 1),
+        "bond_recall": tp / max(len(true), 1),
+        "bonds_true": len(true),
+        "bonds_pred": len(pred),
+    }
 
 
 def adjusted_rand_index(a: np.ndarray, b: np.ndarray) -> float:
@@ -101,7 +116,9 @@ def adjusted_rand_index(a: np.ndarray, b: np.ndarray) -> float:
     return 1.0 if top == 0 else (sum_ij - expected) / top
 
 
-def partition_scores(true_cells: pd.DataFrame, match: pd.DataFrame, pred_branch: np.ndarray) -> dict:
+def partition_scores(
+    true_cells: pd.DataFrame, match: pd.DataFrame, pred_branch: np.ndarray
+) -> dict:
     """Branch partition over true cells that a predicted cell recovers (IoU > 0.5): ARI, and the
     share of true branches whose cells form exactly one predicted branch."""
     good = match[match.iou > 0.5]
@@ -118,6 +135,9 @@ def partition_scores(true_cells: pd.DataFrame, match: pd.DataFrame, pred_branch:
     for labels in true_branches:
         if frozenset(labels) in pred_sets:
             exact += 1
-    return {"ari": adjusted_rand_index(t_branch, p_branch) if len(tc) else float("nan"),
-            "branches_true": int(len(true_branches)), "branches_pred": int(len(pred_sets)),
-            "branches_exact_share": exact / max(len(true_branches), 1)}
+    return {
+        "ari": adjusted_rand_index(t_branch, p_branch) if len(tc) else float("nan"),
+        "branches_true": int(len(true_branches)),
+        "branches_pred": int(len(pred_sets)),
+        "branches_exact_share": exact / max(len(true_branches), 1),
+    }

@@ -1,6 +1,7 @@
 """Serial block-face SEM rendering of grown cells: bright walls on dark resin, grey cell interiors,
-fused septa at intact bonds, resin gaps at fractures, bright bud-scar rings, then blur, slice-to-slice
-intensity drift and noise. Also the ground-truth label volume (cell index + 1, 0 = resin)."""
+fused septa at intact bonds, resin gaps at fractures, bright bud-scar rings, then blur,
+slice-to-slice intensity drift and noise. Also the ground-truth label volume (cell index + 1,
+0 = resin)."""
 
 from __future__ import annotations
 
@@ -42,8 +43,10 @@ class RenderParams:
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name}={getattr(self, name)} must be > 0 um")
         if not 0.0 <= self.fracture_gap_min_um <= self.fracture_gap_max_um < 3.0:
-            raise ValueError("need 0 <= fracture_gap_min_um <= fracture_gap_max_um < 3 um, got "
-                             f"{self.fracture_gap_min_um}, {self.fracture_gap_max_um}")
+            raise ValueError(
+                "need 0 <= fracture_gap_min_um <= fracture_gap_max_um < 3 um, got "
+                f"{self.fracture_gap_min_um}, {self.fracture_gap_max_um}"
+            )
         for name in ("contact_gap_um", "blur_um", "noise_sd", "drift_sd"):
             if not getattr(self, name) >= 0:
                 raise ValueError(f"{name}={getattr(self, name)} must be >= 0")
@@ -70,10 +73,19 @@ def render(
     """
     origin_um = np.asarray(origin_um, dtype=np.float64)
     voxel_um = np.asarray(voxel_um, dtype=np.float64)
-    band = params.wall_um + max(params.fracture_gap_max_um, params.contact_gap_um) + 2 * voxel_um.max()
-    lab1, d1, lab2, d2 = rasterise_nearest_two(cells.centre, cells.axis, cells.half_length,
-                                               cells.half_width, origin_um, voxel_um,
-                                               np.asarray(shape, dtype=np.int64), band)
+    band = (
+        params.wall_um + max(params.fracture_gap_max_um, params.contact_gap_um) + 2 * voxel_um.max()
+    )
+    lab1, d1, lab2, d2 = rasterise_nearest_two(
+        cells.centre,
+        cells.axis,
+        cells.half_length,
+        cells.half_width,
+        origin_um,
+        voxel_um,
+        np.asarray(shape, dtype=np.int64),
+        band,
+    )
     i = lab1.astype(np.int64) - 1
     j = lab2.astype(np.int64) - 1
     pair = (lab1 > 0) & (lab2 > 0)
@@ -95,10 +107,15 @@ def render(
     image[inside & (depth < params.wall_um)] = params.wall
     has_mother = cells.mother >= 0
     if np.any(has_mother):
-        rings = scar_ring_mask(cells.site[has_mother], cells.axis[has_mother],
-                               np.full(int(has_mother.sum()), params.scar_ring_radius_um),
-                               params.scar_tube_um, origin_um, voxel_um,
-                               np.asarray(shape, dtype=np.int64))
+        rings = scar_ring_mask(
+            cells.site[has_mother],
+            cells.axis[has_mother],
+            np.full(int(has_mother.sum()), params.scar_ring_radius_um),
+            params.scar_tube_um,
+            origin_um,
+            voxel_um,
+            np.asarray(shape, dtype=np.int64),
+        )
         image[rings & inside] = params.scar
     del depth, inside
     if params.blur_um > 0:

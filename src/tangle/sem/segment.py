@@ -28,8 +28,10 @@ class SegmentParams:
         if not 0.0 < self.marker_depth_um <= 10.0:
             raise ValueError(f"marker_depth_um={self.marker_depth_um} must be in (0, 10] um")
         if not 0 < self.min_cell_volume_um3 < self.max_median_cell_volume_um3:
-            raise ValueError(f"need 0 < min_cell_volume_um3={self.min_cell_volume_um3} < "
-                             f"max_median_cell_volume_um3={self.max_median_cell_volume_um3}")
+            raise ValueError(
+                f"need 0 < min_cell_volume_um3={self.min_cell_volume_um3} < "
+                f"max_median_cell_volume_um3={self.max_median_cell_volume_um3}"
+            )
         if not 0.0 < self.max_foreground < 1.0:
             raise ValueError(f"max_foreground={self.max_foreground} must be in (0, 1)")
         if self.threshold_sample < 1000:
@@ -54,15 +56,22 @@ def check_voxel(voxel_um) -> np.ndarray:
     return v
 
 
-def normalise(image: np.ndarray, voxel_um, smooth_um: float) -> np.ndarray:
-    """Float32 image with every z-slice divided by its median (slice-to-slice drift) and smoothed."""
+def slice_gains(medians: np.ndarray) -> np.ndarray:
+    """Per-slice gain that brings every slice median to the median of all (slice drift)."""
+    med = np.asarray(medians, dtype=np.float64)
+    med = np.where(med > 0, med, max(float(med.max()), 1e-6))
+    return (np.median(med) / med).astype(np.float32)
+
+
+def normalise(image: np.ndarray, voxel_um, smooth_um: float, gains=None) -> np.ndarray:
+    """Float32 image with every z-slice scaled by its gain (default: from the slices' own
+    medians, see :func:`slice_gains`), then smoothed."""
     img = np.asarray(image, dtype=np.float32)
     if img.ndim != 3:
         raise ValueError(f"image must be a 3-D stack (z, y, x), got shape {img.shape}")
-    med = np.median(img.reshape(img.shape[0], -1), axis=1).astype(np.float32)
-    if np.any(med <= 0):
-        med = np.maximum(med, max(float(img.mean()), 1e-6)).astype(np.float32)
-    img = img * (np.median(med) / med)[:, None, None]
+    if gains is None:
+        gains = slice_gains(np.median(img.reshape(img.shape[0], -1), axis=1))
+    img = img * np.asarray(gains, dtype=np.float32)[:, None, None]
     if smooth_um > 0:
         img = ndimage.gaussian_filter(img, sigma=smooth_um / check_voxel(voxel_um), mode="nearest")
     return img
@@ -81,14 +90,18 @@ def thresholds(smooth: np.ndarray, voxel_um, sample: int, rng: np.random.Generat
     foreground = smooth > low
     deep = ndimage.distance_transform_edt(foreground, sampling=check_voxel(voxel_um)) > 1.0
     if not deep.any():
-        raise ValueError("no foreground region thicker than 2 um: the stack holds no cells "
-                         "(or voxel_um is wrong)")
+        raise ValueError(
+            "no foreground region thicker than 2 um: the stack holds no cells "
+            "(or voxel_um is wrong)"
+        )
     cytoplasm = float(np.median(smooth[deep]))
     wall = float(np.percentile(flat[flat > low], 99.0))
     return low, 0.5 * (cytoplasm + wall)
 
 
-def segment_cells(image: np.ndarray, voxel_um, params: SegmentParams, seed: int = 0) -> Segmentation:
+def segment_cells(
+    image: np.ndarray, voxel_um, params: SegmentParams, seed: int = 0
+) -> Segmentation:
     """Label every cell of ``image`` (z, y, x) with voxel size ``voxel_um`` (um).
 
     Raises ValueError when the stack holds no cell of at least ``min_cell_volume_um3``, when the
@@ -98,33 +111,46 @@ def segment_cells(image: np.ndarray, voxel_um, params: SegmentParams, seed: int 
     voxel = check_voxel(voxel_um)
     smooth = normalise(image, voxel, params.smooth_um)
     low, high = thresholds(smooth, voxel, params.threshold_sample, np.random.default_rng(seed))
-    foreground = smooth > low
-    share = float(foreground.mean())
+    share = float(np.mean(smooth > low))
     if share > params.max_foreground:
-        raise ValueError(f"{share:.0%} of the stack is foreground (limit max_foreground="
-                         f"{params.max_foreground}): is it a mask, inverted, or without resin?")
-    interior = foreground & (smooth < high)
-    depth = ndimage.distance_transform_edt(interior, sampling=voxel)
-    markers, n_markers = ndimage.label(depth > params.marker_depth_um)
-    del interior
-    if n_markers == 0:
-        raise ValueError("no cell interiors found: the stack holds no cells (or voxel_um is wrong)")
+        raise ValueError(
+            f"{share:.0%} of the stack is foreground (limit max_foreground="
+            f"{params.max_foreground}): is it a mask, inverted, or without resin?"
+        )
+    labels = watershed_cells(smooth, voxel, low, high, params)
+    if labels.max() == 0:
+        raise ValueError(
+            f"no cell of at least {params.min_cell_volume_um3} um^3 found: the stack "
+            f"holds no cells or voxel_um={voxel.tolist()} is wrong"
+        )
+    counts = np.bincount(labels.ravel())[1:]
+    median_um3 = float(np.median(counts)) * float(np.prod(voxel))
+    if median_um3 > params.max_median_cell_volume_um3:
+        raise ValueError(
+            f"median cell volume {median_um3:.0f} um^3 exceeds "
+            f"max_median_cell_volume_um3={params.max_median_cell_volume_um3}: "
+            f"is voxel_um={voxel.tolist()} too large?"
+        )
+    return Segmentation(labels, smooth, low, high)
+
+
+def watershed_cells(
+    smooth: np.ndarray, voxel_um, low: float, high: float, params: SegmentParams
+) -> np.ndarray:
+    """Cell labels 1..n (int32) of a normalised, smoothed image given its thresholds: markers where
+    the cytoplasm is deeper than ``marker_depth_um``, a watershed on that depth within the
+    foreground, segments below ``min_cell_volume_um3`` dropped."""
+    voxel = check_voxel(voxel_um)
+    foreground = smooth > low
+    depth = ndimage.distance_transform_edt(foreground & (smooth < high), sampling=voxel)
+    markers, _ = ndimage.label(depth > params.marker_depth_um)
     # flood inward depth first; walls (depth 0) go to the nearest interior, so septa split midway
     # and a cell's outer wall stays with it
     labels = watershed(-depth.astype(np.float32), markers, mask=foreground).astype(np.int32)
     del markers, depth
-    min_vox = params.min_cell_volume_um3 / float(np.prod(voxel))
     counts = np.bincount(labels.ravel())
-    keep = counts >= min_vox
+    keep = counts >= params.min_cell_volume_um3 / float(np.prod(voxel))
     keep[0] = False
-    if not keep.any():
-        raise ValueError(f"no cell of at least {params.min_cell_volume_um3} um^3 found: the stack "
-                         f"holds no cells or voxel_um={voxel.tolist()} is wrong")
-    median_um3 = float(np.median(counts[keep])) * float(np.prod(voxel))
-    if median_um3 > params.max_median_cell_volume_um3:
-        raise ValueError(f"median cell volume {median_um3:.0f} um^3 exceeds "
-                         f"max_median_cell_volume_um3={params.max_median_cell_volume_um3}: "
-                         f"is voxel_um={voxel.tolist()} too large?")
     remap = np.zeros(counts.size, dtype=np.int32)
     remap[keep] = np.arange(1, int(keep.sum()) + 1, dtype=np.int32)
-    return Segmentation(remap[labels], smooth, low, high)
+    return remap[labels]

@@ -62,21 +62,32 @@ class SemSettings:
     def synthetic_input(self) -> bool:
         return self.input == "synthetic"
 
-    def synthetic(self, side_um: float | None = None, voxel_um: float | None = None) -> SyntheticParams:
+    def synthetic(
+        self, side_um: float | None = None, voxel_um: float | None = None
+    ) -> SyntheticParams:
         """Synthetic block parameters (default block unless ``side_um``/``voxel_um`` given)."""
         v = self.synthetic_voxel_um if voxel_um is None else voxel_um
-        return SyntheticParams(side_um=self.side_um if side_um is None else side_um,
-                               voxel_um=(v, v, v), packing=self.packing,
-                               branch_cells=self.branch_cells,
-                               cells_per_cluster=self.cells_per_cluster)
+        return SyntheticParams(
+            side_um=self.side_um if side_um is None else side_um,
+            voxel_um=(v, v, v),
+            packing=self.packing,
+            branch_cells=self.branch_cells,
+            cells_per_cluster=self.cells_per_cluster,
+        )
 
     def chain(self) -> ChainParams:
-        segment = SegmentParams(smooth_um=self.smooth_um, marker_depth_um=self.marker_depth_um,
-                                min_cell_volume_um3=self.min_cell_volume_um3,
-                                max_foreground=self.max_foreground)
+        segment = SegmentParams(
+            smooth_um=self.smooth_um,
+            marker_depth_um=self.marker_depth_um,
+            min_cell_volume_um3=self.min_cell_volume_um3,
+            max_foreground=self.max_foreground,
+        )
         return ChainParams(segment, self.reach_um)
 
     def geometry(self) -> BranchGeometryParams:
-        return BranchGeometryParams(remesh_um=self.remesh_um, alpha_um=self.alpha_um,
-                                    penetration_tol_um=self.penetration_tol_um,
-                                    min_branch_cells=self.min_branch_cells)
+        return BranchGeometryParams(
+            remesh_um=self.remesh_um,
+            alpha_um=self.alpha_um,
+            penetration_tol_um=self.penetration_tol_um,
+            min_branch_cells=self.min_branch_cells,
+        )

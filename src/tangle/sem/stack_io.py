@@ -17,8 +17,14 @@ import zarr
 
 from tangle.sem.segment import check_voxel
 
-SUFFIXES = {".tif": "tiff", ".tiff": "tiff", ".h5": "hdf5", ".hdf5": "hdf5", ".hdf": "hdf5",
-            ".zarr": "zarr"}
+SUFFIXES = {
+    ".tif": "tiff",
+    ".tiff": "tiff",
+    ".h5": "hdf5",
+    ".hdf5": "hdf5",
+    ".hdf": "hdf5",
+    ".zarr": "zarr",
+}
 _UNIT_UM = {"um": 1.0, "micron": 1.0, "\\u00B5m": 1.0, "µm": 1.0, "nm": 1e-3, "mm": 1e3}
 
 
@@ -65,21 +71,26 @@ def _tiff_voxel(tif: tifffile.TiffFile) -> np.ndarray | None:
 
 def _resolve_voxel(path, from_file, voxel_um) -> np.ndarray:
     if voxel_um is None and from_file is None:
-        raise ValueError(f"stack {path}: no voxel size in the file metadata; set voxel_um "
-                         "(um per voxel, z y x) in the config")
+        raise ValueError(
+            f"stack {path}: no voxel size in the file metadata; set voxel_um "
+            "(um per voxel, z y x) in the config"
+        )
     if voxel_um is None:
         return check_voxel(from_file)
     given = check_voxel(voxel_um)
     if from_file is not None and not np.allclose(given, from_file, rtol=0.01):
-        raise ValueError(f"stack {path}: configured voxel_um={given.tolist()} disagrees with the "
-                         f"file metadata {np.round(from_file, 6).tolist()} um")
+        raise ValueError(
+            f"stack {path}: configured voxel_um={given.tolist()} disagrees with the "
+            f"file metadata {np.round(from_file, 6).tolist()} um"
+        )
     return given
 
 
 def _check_3d(path, data) -> None:
     if len(data.shape) != 3 or min(data.shape) < 2:
-        raise ValueError(f"stack {path} must be a 3-D grey-level array (z, y, x), got shape "
-                         f"{tuple(data.shape)}")
+        raise ValueError(
+            f"stack {path} must be a 3-D grey-level array (z, y, x), got shape {tuple(data.shape)}"
+        )
     if not (np.issubdtype(data.dtype, np.integer) or np.issubdtype(data.dtype, np.floating)):
         raise ValueError(f"stack {path} has dtype {data.dtype}; need integers or floats")
 
@@ -128,21 +139,33 @@ def read_stack(path: str | Path, voxel_um=None, dataset: str | None = None) -> S
 def _attr_voxel(attrs) -> np.ndarray | None:
     for key in ("voxel_um", "element_size_um"):
         if key in attrs:
-            return np.broadcast_to(np.asarray(attrs[key], dtype=np.float64).reshape(-1), (3,)).copy()
+            return np.broadcast_to(
+                np.asarray(attrs[key], dtype=np.float64).reshape(-1), (3,)
+            ).copy()
     return None
 
 
 def write_tiff(path: str | Path, image: np.ndarray, voxel_um) -> None:
     """ImageJ-hyperstack TIFF with the voxel size in its metadata (um)."""
     v = check_voxel(voxel_um)
-    tifffile.imwrite(path, image, imagej=True, resolution=(1.0 / v[2], 1.0 / v[1]),
-                     metadata={"spacing": float(v[0]), "unit": "um", "axes": "ZYX"})
+    tifffile.imwrite(
+        path,
+        image,
+        imagej=True,
+        resolution=(1.0 / v[2], 1.0 / v[1]),
+        metadata={"spacing": float(v[0]), "unit": "um", "axes": "ZYX"},
+    )
 
 
 def create_zarr(path: str | Path, shape, dtype, voxel_um, chunks=(128, 128, 128)) -> zarr.Array:
     """An empty Zarr array with its voxel size (um) as attribute ``voxel_um``."""
-    arr = zarr.open_array(str(path), mode="w", shape=tuple(shape), dtype=dtype,
-                          chunks=tuple(min(c, s) for c, s in zip(chunks, shape, strict=True)))
+    arr = zarr.open_array(
+        str(path),
+        mode="w",
+        shape=tuple(shape),
+        dtype=dtype,
+        chunks=tuple(min(c, s) for c, s in zip(chunks, shape, strict=True)),
+    )
     arr.attrs["voxel_um"] = check_voxel(voxel_um).tolist()
     return arr
 

@@ -68,8 +68,9 @@ class SyntheticStack:
     grown: Cells
 
 
-def grow_block(params: SyntheticParams, seed: int, replicate: int,
-               scene: str = "sem") -> tuple[Cells, np.ndarray]:
+def grow_block(
+    params: SyntheticParams, seed: int, replicate: int, scene: str = "sem"
+) -> tuple[Cells, np.ndarray]:
     """Grow and fracture the cells of one block; returns the cells (coordinates relative to the
     block's corner) and their fracture gaps (um)."""
     cp = params.cluster
@@ -77,7 +78,9 @@ def grow_block(params: SyntheticParams, seed: int, replicate: int,
     box = np.full(3, params.side_um + 2 * margin)
     volume = float(np.prod(box))
     mean_cell = 4.0 / 3.0 * np.pi * (0.5 * cp.mean_length_um) * (0.5 * cp.mean_diameter_um) ** 2
-    n_founders = max(1, int(round(params.packing * volume / (mean_cell * params.cells_per_cluster))))
+    n_founders = max(
+        1, int(round(params.packing * volume / (mean_cell * params.cells_per_cluster)))
+    )
     rng = generator(seed, scene, "grow", replicate)
     cells = grow(cp, rng, box, n_founders, params.packing * volume)
     fracture(cells, rng, params.branch_cells)
@@ -87,15 +90,23 @@ def grow_block(params: SyntheticParams, seed: int, replicate: int,
     return cells, gaps
 
 
-def generate(params: SyntheticParams, seed: int, replicate: int = 0,
-             scene: str = "sem") -> SyntheticStack:
+def generate(
+    params: SyntheticParams, seed: int, replicate: int = 0, scene: str = "sem"
+) -> SyntheticStack:
     """One synthetic stack, a function of (seed, scene, params, replicate)."""
     cells, gaps = grow_block(params, seed, replicate, scene)
     voxel = np.asarray(params.voxel_um, dtype=np.float64)
     shape = params.shape
     origin = 0.5 * voxel
-    image, labels = render(cells, gaps, origin, voxel, shape, params.render,
-                           generator(seed, scene, "render", replicate))
+    image, labels = render(
+        cells,
+        gaps,
+        origin,
+        voxel,
+        shape,
+        params.render,
+        generator(seed, scene, "render", replicate),
+    )
     counts = np.bincount(labels.ravel(), minlength=cells.n + 1)
     visible = counts[1:] > 0
     extent = voxel * np.asarray(shape)
@@ -106,21 +117,40 @@ def generate(params: SyntheticParams, seed: int, replicate: int = 0,
     branch_all = branch_of(cells.mother, bond_visible & ~cells.broken)
     idx = np.flatnonzero(visible)
     _, branch = np.unique(branch_all[idx], return_inverse=True)
-    cell_table = pd.DataFrame({
-        "cell": idx, "label": idx + 1,
-        "z_um": cells.centre[idx, 0], "y_um": cells.centre[idx, 1], "x_um": cells.centre[idx, 2],
-        "axis_z": cells.axis[idx, 0], "axis_y": cells.axis[idx, 1], "axis_x": cells.axis[idx, 2],
-        "half_length_um": cells.half_length[idx], "half_width_um": cells.half_width[idx],
-        "mother": cells.mother[idx], "cluster": cells.cluster[idx], "branch": branch,
-        "voxels": counts[idx + 1],
-    })
+    cell_table = pd.DataFrame(
+        {
+            "cell": idx,
+            "label": idx + 1,
+            "z_um": cells.centre[idx, 0],
+            "y_um": cells.centre[idx, 1],
+            "x_um": cells.centre[idx, 2],
+            "axis_z": cells.axis[idx, 0],
+            "axis_y": cells.axis[idx, 1],
+            "axis_x": cells.axis[idx, 2],
+            "half_length_um": cells.half_length[idx],
+            "half_width_um": cells.half_width[idx],
+            "mother": cells.mother[idx],
+            "cluster": cells.cluster[idx],
+            "branch": branch,
+            "voxels": counts[idx + 1],
+        }
+    )
     b = np.flatnonzero(bond_visible)
-    bond_table = pd.DataFrame({
-        "mother": cells.mother[b], "daughter": b, "broken": cells.broken[b], "gap_um": gaps[b],
-        "site_z_um": cells.site[b, 0], "site_y_um": cells.site[b, 1], "site_x_um": cells.site[b, 2],
-    })
+    bond_table = pd.DataFrame(
+        {
+            "mother": cells.mother[b],
+            "daughter": b,
+            "broken": cells.broken[b],
+            "gap_um": gaps[b],
+            "site_z_um": cells.site[b, 0],
+            "site_y_um": cells.site[b, 1],
+            "site_x_um": cells.site[b, 2],
+        }
+    )
     packing = float(np.count_nonzero(labels)) / labels.size
-    return SyntheticStack(image, labels, tuple(params.voxel_um), cell_table, bond_table, packing, cells)
+    return SyntheticStack(
+        image, labels, tuple(params.voxel_um), cell_table, bond_table, packing, cells
+    )
 
 
 def toy_params(side_um: float = 32.0, voxel_um: float = 0.5, **kw) -> SyntheticParams:

@@ -28,13 +28,13 @@ from tangle.trees.pairs import phase_pair
 class DragParams:
     """Drag of the entanglement test: step length and voxel size of the tree solids (units),
     voxelisation lines per voxel side, early stop, and the engine's Richardson extrapolation of
-    overlap volumes (off by default: it doubles the field set-up that dominates the cost)."""
+    overlap volumes (on: without it the test costs 25% less but 2 of 144 verdicts changed)."""
 
     step_units: float = 2.0
     voxel_units: float = 1.0
     supersample: int = 2
     stop_when_entangled: bool = True
-    extrapolate: bool = False
+    extrapolate: bool = True
 
     def __post_init__(self):
         if not 0 < self.step_units <= 100:

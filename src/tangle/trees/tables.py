@@ -89,7 +89,9 @@ def _value_row(key: str, value: float, note: str, rel_tol: float = 0.1,
                uncertainty: float | None = None) -> Reproduced:
     rep = REPORTED_BY_KEY[key]
     verdict = verdict_numbers(rep.value, None, value, uncertainty, rel_tol=rel_tol)
-    return Reproduced(key, float(value), uncertainty, verdict, "simulated", note)
+    tol = f" Verdict: within {rel_tol:.0%} of the paper's value" + (
+        " or 2 uncertainties." if uncertainty is not None else ".")
+    return Reproduced(key, float(value), uncertainty, verdict, "simulated", note + tol)
 
 
 def _claim_row(key: str, holds: bool, value: str, note: str) -> Reproduced:
@@ -169,16 +171,21 @@ def _phase_claims(probs: pd.DataFrame) -> list[Reproduced]:
     b_first = bs[0]
     best = sweet_spot(probs, b_first)
     sub = probs[probs["branchings"] == b_first]
-    theta_best = sub.groupby("theta_deg")["probability"].mean().idxmax()
+    by_theta = sub.groupby("theta_deg")["probability"].mean()
+    theta_best = by_theta.idxmax()
+    narrow = by_theta[by_theta.index <= 90]
+    theta_narrow = narrow.idxmax() if len(narrow) else float("nan")
     lam_best = sub.groupby("lambda")["probability"].mean().idxmax()
     interior = sub["theta_deg"].min() < theta_best < sub["theta_deg"].max()
     sparse = lam_best >= np.median(sub["lambda"].unique())
     rows.append(_claim_row(
         "fig3f_sweet_spot", bool(interior and sparse),
         f"B={b_first}: best cell Lambda={best['lambda_']:g}, theta={best['theta_deg']:g} deg "
-        f"(P={best['probability']:.2f}); best theta on average {theta_best:g} deg, best Lambda "
-        f"{lam_best:g}", "Holds when the theta of highest mean probability is interior and the "
-        "best Lambda is in the sparser half."))
+        f"(P={best['probability']:.2f}); theta of highest mean P: {theta_best:g} deg over "
+        f"{by_theta.index.min():g}-{by_theta.index.max():g} deg, {theta_narrow:g} deg within "
+        f"15-90 deg; Lambda of highest mean P: {lam_best:g}",
+        "Holds when the theta of highest mean probability is interior to the theta range and "
+        "the best Lambda is in the sparser half."))
     b_last = bs[-1]
     last = probs[(probs["branchings"] == b_last) & ~probs["dense"]]
     share = float((last["probability"] >= 0.8).mean()) if len(last) else 0.0

@@ -1,0 +1,202 @@
+"""SEM pipeline benchmark: time and peak memory per stage; numba kernels against plain numpy.
+
+Run as ``python benchmarks/bench_sem.py [--big N]``; prints tables and writes
+``benchmarks/results/sem.md``. Stages on synthetic stacks of 256^3 (64 um at 0.25 um) and 512^3
+(64 um at 0.125 um); the blockwise segmentation on an N^3 stack (default 1024) tiled from a 256^3
+synthetic stack (mirrored tiles), read from and written to Zarr on disk.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+
+from tangle.sem._kernels import rasterise_nearest_two, spheroid_distance
+from tangle.sem.blocks import segment_blockwise
+from tangle.sem.bonds import branches, optimal_bonds
+from tangle.sem.branches import BranchGeometryParams, branch_geometries, coordination
+from tangle.sem.chain import ChainParams, calibrate
+from tangle.sem.contacts import cell_shapes, contacts, pair_features
+from tangle.sem.segment import SegmentParams, segment_cells
+from tangle.sem.stack_io import create_zarr, read_stack
+from tangle.sem.synthetic import SyntheticParams, generate
+
+RESULTS = Path(__file__).parent / "results" / "sem.md"
+
+
+def rss_mb() -> float:
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024.0
+    return float("nan")
+
+
+class Peak:
+    """Peak resident memory (MB) above the level at entry, sampled every 10 ms, and wall time."""
+
+    def __enter__(self):
+        self.base = rss_mb()
+        self.peak = self.base
+        self.stop = False
+        self.thread = threading.Thread(target=self._run, daemon=True)
+        self.thread.start()
+        self.t0 = time.perf_counter()
+        return self
+
+    def _run(self):
+        while not self.stop:
+            self.peak = max(self.peak, rss_mb())
+            time.sleep(0.01)
+
+    def __exit__(self, *exc):
+        self.seconds = time.perf_counter() - self.t0
+        self.stop = True
+        self.thread.join()
+        self.peak = max(self.peak, rss_mb())
+        self.extra_mb = self.peak - self.base
+
+
+def numpy_rasterise(centres, axes, a, b, origin, voxel, shape, band):
+    """Plain numpy peer of the rasteriser: nearest and second-nearest cell per voxel."""
+    grid = np.stack(
+        np.meshgrid(*[origin[k] + voxel[k] * np.arange(shape[k]) for k in range(3)], indexing="ij"),
+        -1,
+    ).reshape(-1, 3)
+    best = np.full((len(grid), 2), band)
+    lab = np.zeros((len(grid), 2), dtype=np.int32)
+    for i in range(len(centres)):
+        d = grid - centres[i]
+        s = d @ axes[i]
+        r = np.linalg.norm(d - s[:, None] * axes[i], axis=1)
+        q = np.sqrt((s / a[i]) ** 2 + (r / b[i]) ** 2)
+        g = np.sqrt((s / a[i] ** 2) ** 2 + (r / b[i] ** 2) ** 2) / np.maximum(q, 1e-12)
+        dist = np.where(q < 1e-12, -b[i], (q - 1.0) / np.maximum(g, 1e-300))
+        first = dist < best[:, 0]
+        second = ~first & (dist < best[:, 1])
+        best[first, 1], lab[first, 1] = best[first, 0], lab[first, 0]
+        best[first, 0], lab[first, 0] = dist[first], i + 1
+        best[second, 1], lab[second, 1] = dist[second], i + 1
+    return lab[:, 0].reshape(shape), best[:, 0].reshape(shape)
+
+
+def bench_kernel(lines):
+    rng = np.random.default_rng(0)
+    n, side = 60, 24.0
+    centres = rng.uniform(0, side, (n, 3))
+    axes = rng.normal(size=(n, 3))
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    a = rng.uniform(4, 7, n)
+    b = a / 2.85
+    voxel = np.full(3, 0.25)
+    origin = np.full(3, 0.125)
+    shape = np.array([96, 96, 96])
+    spheroid_distance(1.0, 1.0, 2.0, 1.0)
+    rasterise_nearest_two(centres[:2], axes[:2], a[:2], b[:2], origin, voxel, shape, 1.0)
+    t0 = time.perf_counter()
+    lab, d1, _, _ = rasterise_nearest_two(centres, axes, a, b, origin, voxel, shape, 1.0)
+    t_numba = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    lab_np, d_np = numpy_rasterise(centres, axes, a, b, origin, voxel, tuple(shape), 1.0)
+    t_numpy = time.perf_counter() - t0
+    agree = float(np.mean(lab == lab_np))
+    lines.append("## Rasteriser: numba kernel vs plain numpy (96^3 voxels, 60 spheroids)\n")
+    lines.append("| implementation | seconds | ratio |\n| --- | --- | --- |")
+    lines.append(f"| numba `rasterise_nearest_two` | {t_numba:.3f} | 1 |")
+    lines.append(f"| numpy (vectorised over voxels) | {t_numpy:.3f} | {t_numpy / t_numba:.1f}x |")
+    lines.append(
+        f"\nlabels agree on {agree:.4%} of voxels; max |d| difference "
+        f"{float(np.max(np.abs(d1 - d_np))):.1e} um\n"
+    )
+
+
+def bench_stages(lines, voxel_um: float, model):
+    params = SyntheticParams(side_um=64.0, voxel_um=(voxel_um,) * 3)
+    rows = []
+    with Peak() as p:
+        stack = generate(params, 1, 0, "bench")
+    rows.append(("synthetic stack (grow + render)", p))
+    with Peak() as p:
+        seg = segment_cells(stack.image, stack.voxel_um, SegmentParams())
+    rows.append(("cells (normalise, thresholds, watershed)", p))
+    with Peak() as p:
+        shapes = cell_shapes(seg.labels, np.array(stack.voxel_um))
+        pairs = pair_features(
+            contacts(seg.labels, seg.smooth, seg.high, np.array(stack.voxel_um)), shapes
+        )
+    rows.append(("contacts and features", p))
+    with Peak() as p:
+        bonds = optimal_bonds(model.edge_weights(pairs))
+        branch = branches(len(shapes), bonds)
+        lut = np.concatenate([[0], branch + 1]).astype(np.int32)
+        branch_labels = lut[seg.labels]
+    rows.append(("bonds (scores + Edmonds) and branches", p))
+    geometry = BranchGeometryParams()
+    with Peak() as p:
+        geoms = branch_geometries(branch_labels, np.bincount(branch), stack.voxel_um, geometry)
+    rows.append((f"branch geometry ({len(geoms)} branches: surface, hull, alpha)", p))
+    with Peak() as p:
+        coordination(geoms, geometry.penetration_tol_um)
+    rows.append(("coordination numbers", p))
+    n = stack.image.shape[0]
+    lines.append(f"## Stages on a {n}^3 stack (64 um at {voxel_um} um, {len(stack.cells)} cells)\n")
+    lines.append("| stage | seconds | peak extra memory (MB) |\n| --- | --- | --- |")
+    for name, p in rows:
+        lines.append(f"| {name} | {p.seconds:.1f} | {p.extra_mb:.0f} |")
+    lines.append("")
+    return stack
+
+
+def bench_big(lines, n: int, tile):
+    with tempfile.TemporaryDirectory() as tmp:
+        src = create_zarr(Path(tmp) / "big.zarr", (n, n, n), np.uint8, (0.25,) * 3)
+        t = tile.shape[0]
+        t0 = time.perf_counter()
+        for i in range(0, n, t):
+            for j in range(0, n, t):
+                for k in range(0, n, t):
+                    flip = tile[:: (-1) ** (i // t), :: (-1) ** (j // t), :: (-1) ** (k // t)]
+                    src[i : i + t, j : j + t, k : k + t] = flip
+        t_write = time.perf_counter() - t0
+        stack = read_stack(Path(tmp) / "big.zarr")
+        out = create_zarr(Path(tmp) / "labels.zarr", (n, n, n), np.int32, (0.25,) * 3)
+        with Peak() as p:
+            cells = segment_blockwise(stack, out, SegmentParams(), core_voxels=256)
+    lines.append(
+        f"## Blockwise cell segmentation of a {n}^3 stack ({n**3 / 2**30:.2f} GiB uint8, "
+        "Zarr on disk, 256^3 cores, 14 um halo)\n"
+    )
+    lines.append("| step | seconds | peak extra memory (MB) |\n| --- | --- | --- |")
+    lines.append(f"| write tiled stack | {t_write:.1f} | – |")
+    lines.append(f"| blockwise segmentation ({cells} cells) | {p.seconds:.1f} | {p.extra_mb:.0f} |")
+    lines.append(f"\nthe int32 label volume alone would be {4 * n**3 / 2**20:.0f} MB in memory\n")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--big", type=int, default=1024, help="side of the blockwise stack (0 = skip)")
+    args = ap.parse_args()
+    lines = [
+        "# SEM pipeline benchmark\n",
+        "Machine: 2 cores; numba kernels compiled before timing.\n",
+    ]
+    bench_kernel(lines)
+    model_params = SyntheticParams(side_um=40.0, voxel_um=(0.25,) * 3)
+    model = calibrate([generate(model_params, 1, i, "bench-cal") for i in range(2)], ChainParams())
+    tile = bench_stages(lines, 0.25, model).image
+    bench_stages(lines, 0.125, model)
+    if args.big:
+        bench_big(lines, args.big, tile)
+    text = "\n".join(lines)
+    print(text)
+    RESULTS.parent.mkdir(parents=True, exist_ok=True)
+    RESULTS.write_text(text + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,275 @@
+"""Confinement of segmented branches: drag and agitation experiments of Figure 2c-e and Figure S1.
+
+A *target* branch is moved relative to its neighbours (bodies built from the SEM pipeline's branch
+meshes, lengths in um). Drag: the target is translated along evenly spread directions and the
+first-contact distance recorded (Fig 2c). Agitation: hard-rejection Monte Carlo of the target with
+0, 1, 2 and all interacting neighbours; MSD, D_eff / D0 and the fraction of replicates that moved
+at least one cell length (Fig 2d, 2e; Fig S1 for a second target). Distances are reported in cell
+lengths (``cell_length_um``, 12.8 um from the paper's D0 = (0.4 um / 12.8 um)^2).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from tangle.geometry.bodies import Body
+from tangle.geometry.hull import penetration_depth
+from tangle.motion import AgitationParameters, DragParameters, Scene, agitate, drag
+
+
+@dataclass(frozen=True)
+class ConfinementParams:
+    """Drag and agitation settings; lengths in um unless named in cell lengths."""
+
+    cell_length_um: float = 12.8
+    body_spacing_um: float = 0.4
+    drag_directions: int = 1000
+    drag_step_cell_lengths: float = 0.03
+    drag_max_cell_lengths: float = 1.3
+    contact_threshold_um3: float = 1.0
+    agitation_steps: int = 3000
+    agitation_replicates: int = 100
+    translation_um: float = 0.4
+    rotation_deg: float = 2.0
+    fit_fraction: float = 0.1
+    caged_replicates: int = 50
+
+    def __post_init__(self):
+        positive = ("cell_length_um", "body_spacing_um", "drag_step_cell_lengths",
+                    "drag_max_cell_lengths", "translation_um")
+        for name in positive:
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be > 0, got {getattr(self, name)!r}")
+        for name in ("drag_directions", "agitation_steps", "agitation_replicates", "caged_replicates"):
+            if int(getattr(self, name)) != getattr(self, name) or getattr(self, name) < 1:
+                raise ValueError(f"{name} must be a positive integer, got {getattr(self, name)!r}")
+        if self.contact_threshold_um3 < 0:
+            raise ValueError(f"contact_threshold_um3 must be >= 0, got {self.contact_threshold_um3}")
+        if not 0 <= self.rotation_deg <= 180:
+            raise ValueError(f"rotation_deg must be in [0, 180], got {self.rotation_deg}")
+
+    @property
+    def free_diffusion(self) -> float:
+        """D0 in cell lengths^2 per step: the squared translation step."""
+        return (self.translation_um / self.cell_length_um) ** 2
+
+    def drag_parameters(self) -> DragParameters:
+        return DragParameters(
+            n_directions=self.drag_directions,
+            step=self.drag_step_cell_lengths * self.cell_length_um,
+            max_distance=self.drag_max_cell_lengths * self.cell_length_um,
+            threshold_volume=self.contact_threshold_um3,
+        )
+
+    def agitation_parameters(self, replicates: int | None = None) -> AgitationParameters:
+        return AgitationParameters(
+            n_steps=self.agitation_steps,
+            translation_length=self.translation_um,
+            rotation_deg=self.rotation_deg,
+            n_replicates=self.agitation_replicates if replicates is None else replicates,
+            fit_fraction=self.fit_fraction,
+            escape_distance=self.cell_length_um,
+        )
+
+
+def load_bodies(meshes: Path, spacing_um: float) -> dict[int, Body]:
+    """Engine bodies of every branch mesh ``branch_<id>.ply`` in ``meshes``, keyed by branch id."""
+    files = sorted(Path(meshes).glob("branch_*.ply"))
+    if not files:
+        raise FileNotFoundError(f"no branch meshes (branch_*.ply) in {meshes}")
+    return {int(f.stem.split("_")[1]): Body.from_mesh(f, spacing_um) for f in files}
+
+
+def neighbours_by_depth(bodies: dict[int, Body], target: int) -> list[int]:
+    """Branches whose hulls the target penetrates or that penetrate its hull, deepest first."""
+    t = bodies[target]
+    t_points, t_hull = t.solid_points(), t.hull()
+    depth = {}
+    for b, body in bodies.items():
+        if b == target:
+            continue
+        d = max(penetration_depth(t_points, body.hull()), penetration_depth(body.solid_points(), t_hull))
+        if d > 0:
+            depth[b] = d
+    return sorted(depth, key=lambda b: -depth[b])
+
+
+@dataclass(frozen=True)
+class Selection:
+    """A target branch and the neighbour sets of its scenes (scene name -> branch ids)."""
+
+    target: int
+    scenes: dict
+
+    @property
+    def labels(self) -> dict:
+        return {name: len(ids) for name, ids in self.scenes.items()}
+
+
+def select_scenes(bodies: dict[int, Body], target: int, ordered: list[int], all_others: bool) -> Selection:
+    """Scenes with 0, 1, 2 neighbours (the first of ``ordered``) and a last one: every other
+    branch (``all_others``, Fig 2) or the first three neighbours (Fig S1)."""
+    if len(ordered) < 2:
+        raise ValueError(f"target branch {target} interacts with {len(ordered)} branches; "
+                         "the confinement scenes need at least 2")
+    last = [b for b in bodies if b != target] if all_others else ordered[:3]
+    scenes = {"free": [], "one": ordered[:1], "two": ordered[:2], "all" if all_others else "three": last}
+    return Selection(target, scenes)
+
+
+def drag_table(bodies: dict[int, Body], target: int, partners: list[int], params: ConfinementParams):
+    """First-contact distance (cell lengths, NaN = no contact) per direction, and the overlap
+    curve of the median-contact direction (distance in cell lengths, overlap in um^3)."""
+    scene = Scene(f"drag-{target}-{'-'.join(map(str, partners))}",
+                  (bodies[target], *[bodies[p] for p in partners]), {"drag"})
+    result = drag(scene, params.drag_parameters())
+    first = result.first_contact / params.cell_length_um
+    contacts = pd.DataFrame({
+        "direction": np.arange(len(first)), "dx": result.directions[:, 0],
+        "dy": result.directions[:, 1], "dz": result.directions[:, 2], "first_contact_cell_lengths": first,
+    })
+    finite = np.flatnonzero(np.isfinite(first))
+    example = (finite[np.argsort(first[finite])[len(finite) // 2]] if len(finite)
+               else int(np.argmax(result.overlaps.max(axis=1))))
+    curve = pd.DataFrame({
+        "distance_cell_lengths": result.distances / params.cell_length_um,
+        "overlap_um3": result.overlaps[example],
+        "net_overlap_um3": result.overlaps[example] - result.overlaps[example, 0],
+        "direction": example,
+    })
+    return contacts, curve
+
+
+def agitation_tables(bodies: dict[int, Body], selection: Selection, params: ConfinementParams,
+                     seed: int, replicates: int | None = None):
+    """MSD per lag per scene (cell lengths^2) and a summary per scene: D_eff (cell lengths^2 per
+    step) with its standard error, D_eff / D0, escape fraction, accepted moves, never-moved count."""
+    agit = params.agitation_parameters(replicates)
+    msd_rows, summary = [], []
+    for name, ids in selection.scenes.items():
+        effects = {"translate", "rotate"} | ({"collide_reject"} if ids else set())
+        scene = Scene(f"agitate-{selection.target}-{name}",
+                      (bodies[selection.target], *[bodies[b] for b in ids]), effects)
+        res = agitate(scene, agit, seed)
+        scale = params.cell_length_um ** 2
+        lags = np.arange(len(res.msd))
+        msd_rows.append(pd.DataFrame({"scene": name, "n_interactions": len(ids), "lag_steps": lags,
+                                      "msd_cell_lengths2": res.msd / scale,
+                                      "msd_sem_cell_lengths2": res.msd_sem / scale}))
+        summary.append({
+            "target": selection.target, "scene": name, "n_interactions": len(ids),
+            "neighbours": " ".join(map(str, ids)),
+            "d_eff_cell_lengths2_per_step": res.d_eff / scale,
+            "d_eff_sem": res.d_eff_sem / scale,
+            "d_eff_over_d0": res.d_eff / scale / params.free_diffusion,
+            "fraction_moved_one_cell_length": res.fraction_escaped,
+            "accepted_moves_mean": float(res.accepted.mean()),
+            "replicates_never_moved": int(res.never_moved.sum()),
+            "replicates": len(res.accepted), "steps": agit.n_steps,
+        })
+    return pd.concat(msd_rows, ignore_index=True), pd.DataFrame(summary)
+
+
+def caged_table(bodies: dict[int, Body], params: ConfinementParams, seed: int) -> pd.DataFrame:
+    """The branch with the most interacting neighbours, agitated among all of them for
+    ``caged_replicates`` replicates: accepted moves per replicate (the paper: 0 for a branch
+    entangled with 16 others, 50 x 3000 steps)."""
+    counts = {b: neighbours_by_depth(bodies, b) for b in bodies}
+    target = max(counts, key=lambda b: (len(counts[b]), -b))
+    selection = Selection(target, {"all_neighbours": counts[target]})
+    _, summary = agitation_tables(bodies, selection, params, seed, params.caged_replicates)
+    return summary
+
+
+def figure2_selection(bodies: dict[int, Body], roles: pd.DataFrame) -> Selection:
+    """Figure 2's scenes from the panel-b roles table (columns branch, role: target, partner,
+    third): free, with the partner, with partner and third, and with every other branch."""
+    by_role = dict(zip(roles["role"], roles["branch"], strict=True))
+    missing = {"target", "partner", "third"} - set(by_role)
+    if missing:
+        raise ValueError(f"panel-b selection lacks roles {sorted(missing)}; the stack has too few "
+                         "entangled branches for Figure 2c-e")
+    return select_scenes(bodies, int(by_role["target"]),
+                         [int(by_role["partner"]), int(by_role["third"])], all_others=True)
+
+
+def second_target_selection(bodies: dict[int, Body], exclude: int) -> Selection:
+    """Figure S1's scenes: the branch (other than ``exclude``) with most interacting neighbours,
+    with 0, 1, 2 and 3 of them, deepest interpenetration first."""
+    counts = {b: neighbours_by_depth(bodies, b) for b in bodies if b != exclude}
+    if not counts:
+        raise ValueError("the stack has no second branch for Figure S1")
+    target = max(counts, key=lambda b: (len(counts[b]), -b))
+    return select_scenes(bodies, target, counts[target], all_others=False)
+
+
+def paper_rows(contacts: pd.DataFrame, summary: pd.DataFrame, summary_s1: pd.DataFrame,
+               caged: pd.DataFrame, params: ConfinementParams, synthetic: bool):
+    """Rows for the paper comparison (Fig 2c, 2e, S1 and the most-confined branch)."""
+    from tangle.paper import Reproduced, verdict_numbers
+
+    src = "synthetic" if synthetic else "user data"
+    geometry_note = ("branch geometry from a synthetic stack: the numbers depend on the generated "
+                     "branches, so agreement is not expected") if synthetic else "your stack"
+    rows = []
+    for pieces, key_none, key_median in ((2, "fig2c_two_no_contact", "fig2c_two_median"),
+                                         (3, "fig2c_three_no_contact", "fig2c_three_median")):
+        first = contacts.loc[contacts["pieces"] == pieces, "first_contact_cell_lengths"].to_numpy()
+        n = len(first)
+        none = int(np.isnan(first).sum())
+        scaled = none * 1000.0 / n
+        rows.append(Reproduced(key_none, round(scaled, 1), None,
+                               verdict_numbers(0 if pieces == 3 else 35, None, scaled, None, z=0,
+                                               rel_tol=0.5), src,
+                               f"{none} of {n} directions without contact (scaled to 1000); {geometry_note}"))
+        hit = first[np.isfinite(first)]
+        median = float(np.median(hit)) if len(hit) else float("nan")
+        rows.append(Reproduced(key_median, median, None,
+                               verdict_numbers(0.20 if pieces == 2 else 0.13, None, median, None,
+                                               rel_tol=0.25), src,
+                               f"median over directions with contact; {geometry_note}"))
+    by_scene = summary.set_index("scene")
+    free = by_scene.loc["free"]
+    d0 = params.free_diffusion
+    rows.append(Reproduced(
+        "fig2e_D0", float(free["d_eff_cell_lengths2_per_step"]), float(free["d_eff_sem"]),
+        verdict_numbers(9.77e-4, 1e-6, float(free["d_eff_cell_lengths2_per_step"]),
+                        float(free["d_eff_sem"]), z=2.5),
+        src, f"free diffusion must equal (translation/cell length)^2 = {d0:.4g}; ± standard error "
+             f"over {int(free['replicates'])} replicates"))
+    one = by_scene.loc["one"]
+    rows.append(Reproduced(
+        "fig2e_D_one", float(one["d_eff_cell_lengths2_per_step"]), float(one["d_eff_sem"]),
+        verdict_numbers(3.21e-4, 1e-6, float(one["d_eff_cell_lengths2_per_step"]),
+                        float(one["d_eff_sem"]), rel_tol=0.3), src, geometry_note))
+    rows.append(Reproduced("fig2e_D_one_ratio", float(one["d_eff_over_d0"]), None,
+                           verdict_numbers(0.33, None, float(one["d_eff_over_d0"]), None, rel_tol=0.3),
+                           src, geometry_note))
+    caged_ratio = float(by_scene.loc[["two", "all"], "d_eff_over_d0"].max())
+    rows.append(Reproduced(
+        "fig2e_caged", f"D_eff/D0 <= {caged_ratio:.3g} with two or more neighbours",
+        None, "agrees" if caged_ratio < 0.1 else "differs", src,
+        "agrees when D_eff/D0 < 0.1 for both the two-neighbour and all-neighbour scenes"))
+    if summary["fraction_moved_one_cell_length"].std() > 0 and summary["d_eff_over_d0"].std() > 0:
+        r = float(np.corrcoef(summary["d_eff_over_d0"], summary["fraction_moved_one_cell_length"])[0, 1])
+        rows.append(Reproduced("fig2e_pearson", r, None,
+                               verdict_numbers(0.86, None, r, None, rel_tol=0.15), src,
+                               f"over the {len(summary)} scenes of Fig 2e"))
+    s1 = summary_s1.set_index("scene")
+    flat = float(s1.loc["two", "d_eff_over_d0"])
+    rows.append(Reproduced(
+        "figS1_flattening", f"D_eff/D0 = {flat:.3g} with two neighbours", None,
+        "agrees" if flat < 0.1 else "differs", src,
+        f"target branch {int(summary_s1['target'].iloc[0])}; agrees when D_eff/D0 < 0.1 with two "
+        "neighbours"))
+    c = caged.iloc[0]
+    rows.append(Reproduced(
+        "fig2_sixteen_neighbours", float(c["accepted_moves_mean"]), None,
+        "agrees" if c["accepted_moves_mean"] == 0 else "differs", src,
+        f"branch {int(c['target'])} among its {int(c['n_interactions'])} neighbours, "
+        f"{int(c['replicates'])} x {int(c['steps'])} steps: mean accepted moves per replicate"))
+    return rows

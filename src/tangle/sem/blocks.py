@@ -1,0 +1,122 @@
+"""Cell segmentation of stacks larger than memory, in overlapping blocks with bounded peak memory.
+
+Pass 1 reads z-slabs for the slice medians (drift gains). Pass 2 fixes the two thresholds from a
+few sample blocks. Pass 3 segments every block with a halo of at least one cell length around its
+core; a cell belongs to the block whose core holds its centroid, so (with the halo longer than any
+cell) every cell is segmented whole, once, and written to the output Zarr with a global label.
+Peak memory is set by the block plus halo, not by the stack.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+from scipy import ndimage
+
+from tangle.sem.segment import (
+    SegmentParams,
+    check_voxel,
+    normalise,
+    slice_gains,
+    thresholds,
+    watershed_cells,
+)
+from tangle.sem.stack_io import Stack
+
+
+def _blocks(shape, core):
+    """Core slices of a block grid (z, y, x)."""
+    starts = [range(0, s, c) for s, c in zip(shape, core, strict=True)]
+    for st in itertools.product(*starts):
+        yield tuple(slice(a, min(a + c, s)) for a, c, s in zip(st, core, shape, strict=True))
+
+
+def _grow(core, halo, shape):
+    return tuple(
+        slice(max(c.start - h, 0), min(c.stop + h, s))
+        for c, h, s in zip(core, halo, shape, strict=True)
+    )
+
+
+def stack_gains(
+    stack: Stack, slab: int = 64, sample_per_slice: int = 200_000, seed: int = 0
+) -> np.ndarray:
+    """Drift gain of every z-slice from its median (a random pixel sample on large slices)."""
+    rng = np.random.default_rng(seed)
+    med = np.empty(stack.shape[0])
+    for z0 in range(0, stack.shape[0], slab):
+        block = np.asarray(stack.data[z0 : z0 + slab]).reshape(min(slab, stack.shape[0] - z0), -1)
+        if block.shape[1] > sample_per_slice:
+            block = block[:, rng.integers(0, block.shape[1], sample_per_slice)]
+        med[z0 : z0 + block.shape[0]] = np.median(block, axis=1)
+    return slice_gains(med)
+
+
+def segment_blockwise(
+    stack: Stack,
+    out,
+    params: SegmentParams,
+    core_voxels: int = 192,
+    halo_um: float = 14.0,
+    sample_blocks: int = 4,
+    seed: int = 0,
+) -> int:
+    """Segment ``stack`` block by block into the int32 array ``out`` (Zarr or numpy, zeros, same
+    shape); returns the number of cells. ``halo_um`` must exceed the longest cell."""
+    voxel = check_voxel(stack.voxel_um)
+    if tuple(out.shape) != stack.shape:
+        raise ValueError(f"out has shape {tuple(out.shape)}, the stack {stack.shape}")
+    if core_voxels < 16:
+        raise ValueError(f"core_voxels={core_voxels} must be >= 16")
+    if not halo_um > 0:
+        raise ValueError(f"halo_um={halo_um} must be > 0 um")
+    shape = stack.shape
+    core = (core_voxels,) * 3
+    halo = tuple(int(np.ceil(halo_um / v)) for v in voxel)
+    gains = stack_gains(stack, seed=seed)
+    rng = np.random.default_rng(seed)
+    cores = list(_blocks(shape, core))
+    lows, highs = [], []
+    for k in rng.permutation(len(cores))[:sample_blocks]:
+        region = _grow(cores[k], halo, shape)
+        smooth = normalise(stack.data[region], voxel, params.smooth_um, gains[region[0]])
+        try:
+            lo, hi = thresholds(smooth, voxel, params.threshold_sample, rng)
+        except ValueError:  # a block of resin only
+            continue
+        lows.append(lo)
+        highs.append(hi)
+    if not lows:
+        raise ValueError("no sample block holds cells: the stack holds no cells")
+    low, high = float(np.median(lows)), float(np.median(highs))
+    n_cells = 0
+    for c in cores:
+        region = _grow(c, halo, shape)
+        smooth = normalise(stack.data[region], voxel, params.smooth_um, gains[region[0]])
+        labels = watershed_cells(smooth, voxel, low, high, params)
+        del smooth
+        n = int(labels.max())
+        if n == 0:
+            continue
+        centroids = np.array(
+            ndimage.center_of_mass(
+                np.ones_like(labels, dtype=np.uint8), labels, np.arange(1, n + 1)
+            )
+        )
+        offset = np.array([r.start for r in region])
+        absolute = centroids + offset
+        owned = np.all(
+            [(absolute[:, k] >= c[k].start) & (absolute[:, k] < c[k].stop) for k in range(3)],
+            axis=0,
+        )
+        lut = np.zeros(n + 1, dtype=np.int32)
+        lut[1:][owned] = n_cells + np.arange(1, int(owned.sum()) + 1, dtype=np.int32)
+        n_cells += int(owned.sum())
+        mine = lut[labels]
+        del labels
+        current = np.asarray(out[region])
+        write = (mine > 0) & (current == 0)
+        current[write] = mine[write]
+        out[region] = current
+    return n_cells

@@ -1,0 +1,55 @@
+import numpy as np
+import pytest
+
+from tangle.geometry.alpha import alpha_shape, alpha_shape_body
+from tangle.geometry.bodies import Body
+from tangle.geometry.branches import BranchShape, synthetic_branch
+from tangle.geometry.hull import convex_hull, penetrates
+from tangle.geometry.pose import Pose
+from tangle.rng import generator
+
+
+def test_alpha_shape_limits():
+    rng = np.random.default_rng(4)
+    pts = rng.normal(size=(300, 3))
+    big = alpha_shape(pts, 1e6)
+    assert big.volume == pytest.approx(convex_hull(pts).volume, rel=1e-9)
+    small = alpha_shape(pts, 0.05)
+    assert small.volume < 0.05 * big.volume
+    q = rng.normal(size=(500, 3)) * 0.5
+    assert np.array_equal(big.contains(q), convex_hull(pts).contains(q, tol=1e-12))
+    with pytest.raises(ValueError, match="alpha"):
+        alpha_shape(pts, 0.0)
+    with pytest.raises(ValueError, match="coplanar"):
+        alpha_shape(np.c_[rng.random((20, 2)), np.zeros(20)], 1.0)
+
+
+def test_alpha_shape_of_two_balls_fills_the_neck():
+    union = Body.from_spheres([[0, 0, 0], [3.4, 0, 0]], 2.0, 0.2)
+    a = alpha_shape(union.points, 2.5)
+    assert a.volume > union.volume  # the crevice at the neck is filled
+    assert a.volume < convex_hull(union.points).volume
+    body = alpha_shape_body(union.points, 2.5, 0.2)
+    assert body.volume == pytest.approx(a.volume, rel=0.03)
+
+
+def test_alpha_shape_of_a_branch_exceeds_union_of_cells():
+    cells = synthetic_branch(BranchShape(n_cells=5), generator(0, "alpha-test"))
+    b = Body.from_ellipsoids(*cells[:2], 0.5, rotations=cells[2])
+    a = alpha_shape(b.points, 4.0)  # about a cell radius (cells 12.8 x 6.4 um)
+    assert 1.05 * b.volume < a.volume < convex_hull(b.points).volume
+    # the boundary samples lie on the union's surface, none buried inside another cell
+    c, ax, r = cells
+    for e in range(len(c)):
+        d = (b.points - c[e]) @ r[e]
+        assert np.all(np.sum((d / ax[e]) ** 2, axis=1) > 1 - 1e-6)
+
+
+def test_hull_penetration_between_bodies():
+    ring = Body.from_spheres([[np.cos(t) * 4, np.sin(t) * 4, 0] for t in np.linspace(0, 6, 12)],
+                             1.0, 0.25)
+    core = Body.from_spheres([[0, 0, 0]], 1.0, 0.25)
+    assert penetrates(core.solid_points(), ring.hull(), tol=0.5)
+    far = core.with_pose(Pose(translation=[20, 0, 0]))
+    assert not penetrates(far.solid_points(), ring.hull(), tol=0.0)
+    assert np.allclose(far.centre_of_mass_world, [20, 0, 0], atol=1e-9)

@@ -1,0 +1,121 @@
+"""Bond model, optimal branching, branches, and the quality metrics against references."""
+
+import itertools
+
+import networkx as nx
+import numpy as np
+import pandas as pd
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from tangle.sem.bonds import BondModel, Logistic, branches, optimal_bonds
+from tangle.sem.quality import adjusted_rand_index, average_precision, match_cells
+
+
+def test_logistic_recovers_known_coefficients():
+    rng = np.random.default_rng(4)
+    x = rng.normal(size=(20_000, 2))
+    t = 1.5 * x[:, 0] - 2.0 * x[:, 1] + 0.5
+    y = rng.random(20_000) < 1 / (1 + np.exp(-t))
+    table = pd.DataFrame({"f0": x[:, 0], "f1": x[:, 1]})
+    m = Logistic.fit(table, y, ("f0", "f1"), l2=1e-3)
+    coef = np.asarray(m.coef) / np.asarray(m.scale)
+    intercept = m.intercept - float(np.sum(coef * np.asarray(m.mean)))
+    np.testing.assert_allclose(coef, [1.5, -2.0], atol=0.08)
+    assert intercept == pytest.approx(0.5, abs=0.06)
+    np.testing.assert_allclose(m.log_odds(table), t, atol=0.25)
+
+
+def test_logistic_rejects_one_class():
+    table = pd.DataFrame({"f": [0.0, 1.0]})
+    with pytest.raises(ValueError, match="both classes"):
+        Logistic.fit(table, [1, 1], ("f",))
+
+
+def _brute_force_branching(edges):
+    """Best total weight over all edge subsets that form a branching (numpy/itertools reference)."""
+    best = 0.0
+    pos = [e for e in edges if e[2] > 0]
+    for k in range(len(pos) + 1):
+        for subset in itertools.combinations(pos, k):
+            g = nx.DiGraph()
+            g.add_weighted_edges_from(subset)
+            if all(d <= 1 for _, d in g.in_degree()) and nx.is_directed_acyclic_graph(g):
+                best = max(best, sum(w for _, _, w in subset))
+    return best
+
+
+@given(st.integers(0, 10_000))
+@settings(max_examples=25, deadline=None)
+def test_optimal_bonds_is_the_best_branching(seed):
+    rng = np.random.default_rng(seed)
+    n = 5
+    pairs = [(a, b) for a in range(1, n + 1) for b in range(1, n + 1) if a != b]
+    chosen = [pairs[i] for i in rng.choice(len(pairs), size=7, replace=False)]
+    edges = pd.DataFrame(
+        {
+            "mother": [a for a, _ in chosen],
+            "child": [b for _, b in chosen],
+            "weight": rng.normal(0.5, 1.0, len(chosen)),
+        }
+    )
+    bonds = optimal_bonds(edges)
+    assert bonds.child.is_unique  # at most one mother per cell
+    g = nx.DiGraph(list(zip(bonds.mother, bonds.child, strict=True)))
+    assert nx.is_directed_acyclic_graph(g)
+    assert bonds.weight.sum() == pytest.approx(
+        _brute_force_branching(list(edges.itertuples(index=False, name=None))), abs=1e-9
+    )
+    b = branches(n, bonds)
+    assert b.max() + 1 == n - len(bonds)  # a forest: components = nodes - edges
+
+
+def test_bond_model_round_trip(tmp_path):
+    lg = Logistic(("f",), (0.0,), (1.0,), (2.0,), -1.0)
+    model = BondModel(lg, Logistic(("g",), (0.0,), (1.0,), (1.0,), 0.0))
+    model.save(tmp_path / "m.json")
+    assert BondModel.load(tmp_path / "m.json") == model
+    pairs = pd.DataFrame({"a": [1], "b": [2], "f": [1.0], "g": [0.0]})
+    w = model.edge_weights(pairs)
+    # p_dir = 0.5 both ways: weight = logit(p_pair) = 2 * 1 - 1
+    np.testing.assert_allclose(w.weight, [1.0, 1.0])
+    with pytest.raises(FileNotFoundError):
+        BondModel.load(tmp_path / "none.json")
+
+
+def _ari_reference(a, b):
+    """ARI by explicit pair counting (Hubert and Arabie)."""
+    n = len(a)
+    same_a = np.array([[a[i] == a[j] for j in range(n)] for i in range(n)])
+    same_b = np.array([[b[i] == b[j] for j in range(n)] for i in range(n)])
+    iu = np.triu_indices(n, 1)
+    both = np.sum(same_a[iu] & same_b[iu])
+    sa, sb, total = same_a[iu].sum(), same_b[iu].sum(), len(iu[0])
+    expected = sa * sb / total
+    top = 0.5 * (sa + sb) - expected
+    return 1.0 if top == 0 else (both - expected) / top
+
+
+@given(st.lists(st.integers(0, 4), min_size=2, max_size=25), st.integers(0, 1000))
+@settings(max_examples=60, deadline=None)
+def test_ari_matches_pair_counting(a, seed):
+    rng = np.random.default_rng(seed)
+    b = rng.integers(0, 4, len(a))
+    assert adjusted_rand_index(np.array(a), b) == pytest.approx(
+        _ari_reference(a, list(b)), abs=1e-12
+    )
+    perm = rng.permutation(5)
+    assert adjusted_rand_index(np.array(a), perm[np.array(a)]) == pytest.approx(1.0)
+
+
+def test_average_precision_and_matching():
+    truth = np.zeros((10, 10, 10), np.int32)
+    truth[:5] = 1
+    truth[5:] = 2
+    assert average_precision(truth, truth, 1)[0] == 1.0
+    merged = (truth > 0).astype(np.int32)
+    ap, tp, fp, fn = average_precision(truth, merged, 1)
+    assert (tp, fp, fn) == (0, 1, 2) and ap == 0.0
+    m = match_cells(truth, merged)
+    assert m.iou.iloc[0] == pytest.approx(0.5)

@@ -1,0 +1,94 @@
+"""Branch surfaces, hull penetration and coordination; the chain end to end on toy stacks."""
+
+import numpy as np
+import pytest
+import trimesh
+
+from tangle.geometry.bodies import Body
+from tangle.sem.analysis import coordination_summary, entangled_selection, evaluate
+from tangle.sem.branches import (
+    BranchGeometryParams,
+    branch_geometries,
+    coordination,
+    surface,
+    write_meshes,
+)
+from tangle.sem.chain import ChainParams, calibrate, run_chain
+from tangle.sem.segment import SegmentParams
+
+
+def test_sphere_surface_is_watertight_with_the_right_volume():
+    voxel = np.array([0.2, 0.25, 0.3])  # anisotropic
+    g = np.stack(np.meshgrid(*[voxel[k] * np.arange(60) for k in range(3)], indexing="ij"), -1)
+    mask = np.linalg.norm(g - 7.5, axis=-1) < 5.0
+    for remesh in (0.25, 1.0):
+        mesh = surface(mask, voxel, remesh)
+        assert mesh.is_watertight
+        assert mesh.volume == pytest.approx(4 / 3 * np.pi * 5.0**3, rel=0.06)
+        centre = np.asarray(mesh.vertices).mean(0)
+        np.testing.assert_allclose(centre, 7.5, atol=0.2)
+    assert len(surface(mask, voxel, 1.0).vertices) < len(surface(mask, voxel, 0.25).vertices) / 4
+
+
+def _u_and_bar():
+    """Branch 1: a U open towards +x; branch 2: a bar through the U's opening; branch 3 far away."""
+    lab = np.zeros((40, 40, 60), np.int32)
+    lab[10:30, 5:10, 5:35] = 1  # left arm
+    lab[10:30, 30:35, 5:35] = 1  # right arm
+    lab[10:30, 5:35, 5:10] = 1  # bottom
+    lab[17:23, 15:25, 15:45] = 2  # bar inside the U's hull, not touching it
+    lab[5:10, 5:10, 50:58] = 3
+    return lab
+
+
+def test_coordination_counts_hull_penetration():
+    lab = _u_and_bar()
+    geoms = branch_geometries(
+        lab, np.array([3, 3, 3]), 0.5, BranchGeometryParams(remesh_um=0.5, min_branch_cells=1)
+    )
+    assert [g.branch for g in geoms] == [0, 1, 2]
+    z = coordination(geoms, 0.25)
+    # the bar enters the U's hull; the U does not enter the bar's hull (the bar is its own hull)
+    np.testing.assert_array_equal(z, [0, 1, 0])
+    assert coordination_summary(z)["share_z1"] == pytest.approx(1 / 3)
+    assert all(g.mesh.is_watertight for g in geoms)
+    assert geoms[0].hull.volume > geoms[0].mesh.volume * 1.5
+    with pytest.raises(ValueError, match="each other's convex hulls"):
+        entangled_selection(geoms, 0.25)
+
+
+def test_meshes_are_written_in_xyz_order(tmp_path):
+    lab = _u_and_bar()
+    geoms = branch_geometries(
+        lab,
+        np.array([3, 3, 3]),
+        (0.5, 0.5, 1.0),
+        BranchGeometryParams(remesh_um=0.5, min_branch_cells=1),
+    )
+    paths = write_meshes(geoms, tmp_path)
+    mesh = trimesh.load(paths[1])
+    assert mesh.is_watertight and mesh.volume > 0
+    # the bar spans 30 voxels of 1.0 um along x (array axis 2) -> the first PLY coordinate
+    extent = mesh.vertices.max(0) - mesh.vertices.min(0)
+    assert extent[0] == pytest.approx(30.0, abs=1.1)
+    assert extent[2] == pytest.approx(3.0, abs=0.6)
+    # the engine reads the PLY as a rigid body of the same volume
+    body = Body.from_mesh(paths[1], spacing=0.5)
+    assert body.solid.volume == pytest.approx(mesh.volume, rel=0.1)
+
+
+def test_chain_recovers_most_of_the_partition(toy_stack, toy_training):
+    params = ChainParams(SegmentParams(marker_depth_um=0.5))
+    model = calibrate(toy_training, params)
+    result = run_chain(toy_stack.image, toy_stack.voxel_um, model, params)
+    assert result.bonds.child.is_unique
+    assert result.branch_labels.max() == result.branch.max() + 1
+    geometry = BranchGeometryParams(min_branch_cells=3)
+    row = evaluate(toy_stack, model, params, geometry)
+    assert row["ap50"] > 0.9
+    assert row["bond_precision"] > 0.75 and row["bond_recall"] > 0.7
+    assert row["ari"] > 0.5
+    assert 0 <= row["branches_exact_share"] <= 1
+    # the same inputs give the same result
+    again = run_chain(toy_stack.image, toy_stack.voxel_um, model, params)
+    np.testing.assert_array_equal(again.branch_labels, result.branch_labels)

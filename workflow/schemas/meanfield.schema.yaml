@@ -1,0 +1,236 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >
+  Radial mean-field model of growth through barriers (equation 1; Figure 4a, 4b; mean-field accuracy
+  panel; Figure 4 paper rows). Dimensionless: lengths in units of the cluster-barrier distance,
+  times in time_units (1/K for K = 1), densities as volume fractions.
+type: object
+additionalProperties: false
+properties:
+  growth_rate:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1000000.0
+    default: 1.0
+    description: K, rate of solidification in equation 1 (1/time_units)
+  diffusivity:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1000.0
+    default: 0.01
+    description: D0, expansion (diffusion-like) constant at zero density (length^2/time_units)
+  phi_s:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1
+    default: 0.3
+    description: 'density reached by solidification (paper: 0.3) (volume fraction)'
+  phi_max:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1
+    default: 0.5
+    description: 'maximum packing density, where D vanishes (paper: 0.5); must be >= phi_s (volume fraction)'
+  radius:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 100
+    default: 2.5
+    description: outer radius of the tunnelling domain (no flux there); lengths are in units of the cluster-barrier distance (length)
+  n_cells:
+    type: integer
+    minimum: 10
+    maximum: 1000000
+    default: 2500
+    description: 'finite-volume cells on [0, radius] for Figure 4a bottom and 4b (accuracy target: 2500 resolves sigma0 <= 0.499 to 0.4%) (cells)'
+  dt_time_units:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 10
+    default: 0.01
+    description: nominal time step (halved when a step would break phi_max) (time_units)
+  seed_radius:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1
+    default: 0.05
+    description: radius of the compact cluster seed at r = 0 (length)
+  seed_density:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 0.3
+    default: 0.01
+    description: uniform density of the cluster seed (volume fraction)
+  barrier_centre:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 100
+    default: 1.0
+    description: 'radius of the barrier shell''s centre (paper: distance 1 from the cluster seed) (length)'
+  probe_offset:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 10
+    default: 0.05
+    description: traversal is detected at barrier_centre + w/2 + probe_offset, just beyond the far face (length)
+  threshold_fraction:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1
+    default: 0.1
+    description: traversal when the cluster density at the probe reaches threshold_fraction * phi_s (of phi_s)
+  t_max_time_units:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1000000.0
+    default: 200.0
+    description: total integration time of Figure 4b; traversal times are normalised by it (time_units)
+  min_cells_per_decay_length:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1000
+    default: 4.0
+    description: fewer cells per barrier decay length (or fewer than 2 across the barrier) flags the barrier as unresolved and warns (cells)
+  barrier_densities:
+    type: array
+    minItems: 1
+    items:
+      type: number
+      minimum: 0
+      maximum: 1
+    default: [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.47, 0.49, 0.495, 0.499]
+    description: sigma0 values of the Figure 4b square barriers (each <= phi_max) (volume fraction)
+  barrier_widths:
+    type: array
+    minItems: 1
+    items:
+      type: number
+      minimum: 0
+      maximum: 10
+    default: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
+    description: widths w of the Figure 4b barriers (one curve each) (length)
+  centre_fraction:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1
+    default: 0.99
+    description: the push scenario's clusters are grown until their centre density reaches centre_fraction * phi_s (logistic growth never reaches phi_s itself) (of phi_s)
+  push_radius:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 100
+    default: 5.0
+    description: domain radius for growing the push scenario's cluster (it must hold the whole grown cluster) (length)
+  push_n_cells:
+    type: integer
+    minimum: 10
+    maximum: 1000000
+    default: 2500
+    description: cells on [0, push_radius] (cells)
+  push_positions:
+    type: integer
+    minimum: 2
+    maximum: 100
+    default: 5
+    description: barrier positions drawn in Figure 4a top, from twice the closest approach to the closest approach (positions)
+  fig4a_barrier_seed_radius:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1
+    default: 0.15
+    description: half width of the seed shell of the grown barrier of Figure 4a bottom (length)
+  fig4a_barrier_seed_density:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 0.3
+    default: 0.25
+    description: density of that seed shell (volume fraction)
+  fig4a_barrier_centre_fraction:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1
+    default: 0.9
+    description: the Figure 4a barrier is grown until its centre reaches this fraction of phi_s, then frozen (with D0 = 0.01 a barrier grown to 0.99 phi_s would have spread over the whole domain) (of phi_s)
+  fig4a_t_max_time_units:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1000000.0
+    default: 40.0
+    description: integration time of Figure 4a bottom (time_units)
+  fig4a_snapshots:
+    type: integer
+    minimum: 2
+    maximum: 100
+    default: 9
+    description: profiles drawn in Figure 4a (growth in the top panel, tunnelling in the bottom one) (snapshots)
+  divergence_densities:
+    type: array
+    minItems: 1
+    items:
+      type: number
+      minimum: 0
+      maximum: 1
+    default: [0.45, 0.47, 0.49, 0.495, 0.499, 0.4995, 0.4999]
+    description: sigma0 values of the long, fine scan that tests divergence as sigma0 -> phi_max (paper rows); the three largest give the exponent (volume fraction)
+  divergence_widths:
+    type: array
+    minItems: 1
+    items:
+      type: number
+      minimum: 0
+      maximum: 10
+    default: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
+    description: widths of the scan that tests 'no divergence with width' (at accuracy_density) (length)
+  divergence_width:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 10
+    default: 0.3
+    description: barrier width of the density scan (length)
+  divergence_n_cells:
+    type: integer
+    minimum: 10
+    maximum: 1000000
+    default: 10000
+    description: cells of both long scans (resolves sigma0 = 0.4999 with 7 cells per decay length) (cells)
+  divergence_t_max_time_units:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 10000000.0
+    default: 1000.0
+    description: integration time of both long scans (time_units)
+  accuracy_density:
+    type: number
+    minimum: 0
+    maximum: 1
+    default: 0.49
+    description: sigma0 of the representative barrier of the accuracy study (and of the width scan) (volume fraction)
+  accuracy_width:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 10
+    default: 0.3
+    description: width of the representative barrier of the accuracy study (length)
+  accuracy_n_cells:
+    type: array
+    minItems: 1
+    items:
+      type: integer
+      minimum: 10
+      maximum: 1000000
+    default: [312, 625, 1250, 2500, 5000]
+    description: grid sizes of the accuracy study (n_cells is added and marked as the default) (cells)
+  accuracy_dt_time_units:
+    type: array
+    minItems: 1
+    items:
+      type: number
+      exclusiveMinimum: 0
+      maximum: 10
+    default: [0.08, 0.04, 0.02, 0.01, 0.005, 0.0025]
+    description: time steps of the accuracy study (dt_time_units is added and marked as the default) (time_units)
+  accuracy_reference_n_cells:
+    type: integer
+    minimum: 10
+    maximum: 1000000
+    default: 10000
+    description: reference grid of the accuracy study (>= n_cells and every accuracy_n_cells) (cells)
