@@ -3,7 +3,7 @@ collision), side by side in one process, on two synthetic 20-cell branches in cl
 
 Run: ``python benchmarks/bench_engine.py``; prints tables and writes benchmarks/results/engine.md.
 Per-query times are CPU times of this process (time.process_time), so other jobs on the machine
-inflate them less; paper-scale runs are wall times on 2 threads.
+inflate them less; paper-scale runs are wall times (the kernels run on one thread).
 """
 
 from __future__ import annotations
@@ -238,7 +238,7 @@ def main() -> None:
         f"{int(res.accepted[0])} | {fcl_step / tangle_step:.1f}x |")
     out()
 
-    out("## Paper scale (wall time, 2 threads)")
+    out("## Paper scale (wall time, one thread)")
     out()
     shape = BranchShape()
     extra = [synthetic_branch(shape, generator(SEED, "bench-extra", k)) for k in range(2)]

@@ -4,9 +4,10 @@ Problem: equation 1 on a sphere of radius 2.5, K = 1, D0 = 0.01, phi_s = 0.3, ph
 seed 0.01 within r < 0.05; immobile square barrier shell sigma0 = SIGMA0, width 0.3 around r = 1.
 Traversal time: first time the cluster density at r = 1.2 reaches 0.03. Reference: tangle on
 N = 10000 cells with the time step Richardson-extrapolated to 0. Each tool is run over grid sizes
-and solver settings; wall time excludes compilation (every configuration is run once briefly first).
+and solver settings; cost is the process CPU time of one solve on one numba thread (robust against
+other load on the machine), excluding compilation (every configuration is run once briefly first).
 Reported: for each accuracy target, the cheapest configuration of each tool reaching it, and the
-ratio of wall times. Run: ``python benchmarks/bench_meanfield.py`` (writes
+ratio of CPU times. Run: ``python benchmarks/bench_meanfield.py`` (writes
 benchmarks/results/meanfield.md).
 """
 
@@ -28,7 +29,7 @@ from tangle.meanfield.study import MeanFieldStudy, traversal_grid
 
 SIGMA0, WIDTH, RADIUS, PROBE_R, THRESHOLD, T_END = 0.45, 0.3, 2.5, 1.2, 0.03, 60.0
 MODEL = Model()
-TARGETS = (1e-2, 1e-3)
+TARGETS = (1e-2, 3e-3, 1e-3)
 
 
 def tangle_run(n_cells: int, dt: float) -> tuple[float, float]:
@@ -38,13 +39,13 @@ def tangle_run(n_cells: int, dt: float) -> tuple[float, float]:
     barrier = step_barrier(disc, tunnel, SIGMA0, WIDTH)
     probe = Probe(0, PROBE_R, THRESHOLD, stop=True)
     integrate(MODEL, disc, seed, 0.1, static=barrier, probe=probe)  # compile / warm up
-    start = time.perf_counter()
+    start = time.process_time()
     sol = integrate(MODEL, disc, seed, T_END, static=barrier, probe=probe)
-    return sol.crossing_time, time.perf_counter() - start
+    return sol.crossing_time, time.process_time() - start
 
 
 def pypde_run(n_cells: int, solver: str, dt: float | None, **kwargs) -> tuple[float, float, str]:
-    """Crossing time, wall time and a note; the probe is sampled every 0.02 time units and the
+    """Crossing time, CPU time and a note; the probe is sampled every 0.02 time units and the
     crossing interpolated linearly, the run stops at the crossing."""
     grid = pde.SphericalSymGrid(radius=RADIUS, shape=n_cells)
     r = grid.axes_coords[0]
@@ -75,10 +76,10 @@ def pypde_run(n_cells: int, solver: str, dt: float | None, **kwargs) -> tuple[fl
         try:
             eq.solve(state.copy(), t_range=min(0.05, 10 * (dt or 0.01)), tracker=None, **opts)
             samples.clear()
-            start = time.perf_counter()
+            start = time.process_time()
             result = eq.solve(state.copy(), t_range=T_END,
                               tracker=[pde.CallbackTracker(probe, interrupts=0.02)], **opts)
-            wall = time.perf_counter() - start
+            wall = time.process_time() - start
         except Exception as err:  # noqa: BLE001 (py-pde raises many kinds; report them)
             return math.nan, math.nan, f"failed: {type(err).__name__}: {str(err)[:60]}"
     values = np.array([v for _, v in samples])
@@ -99,9 +100,13 @@ def main() -> int:
     reference = 2 * t_b - t_a
     rows = []
     for n in (250, 500, 1000, 2500):
-        for dt in (0.04, 0.02, 0.01):
-            t, wall = tangle_run(n, dt)
+        plain = {dt: tangle_run(n, dt) for dt in (0.08, 0.04, 0.02, 0.01, 0.005, 0.0025)}
+        for dt in (0.04, 0.02, 0.01, 0.005, 0.0025):
+            t, wall = plain[dt]
             rows.append(("tangle", f"N={n}, dt={dt}", t, wall, ""))
+            t2, wall2 = plain[2 * dt]
+            rows.append(("tangle", f"N={n}, dt={dt}, Richardson 2t(dt)-t(2dt)", 2 * t - t2,
+                         wall + wall2, ""))
     pypde_configs = []
     for n in (100, 200, 400, 800):
         pypde_configs += [
@@ -132,17 +137,17 @@ def main() -> int:
         "",
         f"Problem: sigma0 = {SIGMA0}, w = {WIDTH}, K = 1, D0 = 0.01, probe r = {PROBE_R}, "
         f"threshold {THRESHOLD}. Reference traversal time {reference:.6f} (tangle, N = 10000, "
-        "Richardson dt -> 0). One thread, compile time excluded. numba "
-        f"{numba.__version__}, py-pde {pde.__version__}.",
+        "Richardson dt -> 0). Cost: CPU time of one solve, one thread, compile time excluded. "
+        f"numba {numba.__version__}, py-pde {pde.__version__}.",
         "",
-        "| tool | configuration | traversal time | relative error | wall time (s) | note |",
+        "| tool | configuration | traversal time | relative error | CPU time (s) | note |",
         "|---|---|---|---|---|---|",
     ]
     for tool, cfg, t, wall, note in rows:
         err = abs(t - reference) / reference if math.isfinite(t) else math.nan
         lines.append(f"| {tool} | {cfg} | {t:.6g} | {err:.2e} | {wall:.3g} | {note} |")
     lines += ["", "## Cheapest configuration reaching each accuracy", "",
-              "| target relative error | tangle (s) | py-pde (s) | py-pde / tangle |",
+              "| target relative error | tangle CPU (s) | py-pde CPU (s) | py-pde / tangle |",
               "|---|---|---|---|"]
     for target in TARGETS:
         best = {}

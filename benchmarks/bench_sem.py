@@ -126,9 +126,7 @@ def bench_stages(lines, voxel_um: float, model):
     rows.append(("cells (normalise, thresholds, watershed)", p))
     with Peak() as p:
         shapes = cell_shapes(seg.labels, np.array(stack.voxel_um))
-        pairs = pair_features(
-            contacts(seg.labels, seg.smooth, seg.high, np.array(stack.voxel_um)), shapes
-        )
+        pairs = pair_features(contacts(seg.labels, seg.smooth, seg.high, np.array(stack.voxel_um)), shapes)
     rows.append(("contacts and features", p))
     with Peak() as p:
         bonds = optimal_bonds(model.edge_weights(pairs))

@@ -85,6 +85,7 @@ meanfield:
   threshold_fraction: 0.1
   t_max_time_units: 200.0
   min_cells_per_decay_length: 4.0
+  extrapolate_dt: true
   barrier_densities: [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.47, 0.49, 0.495, 0.499]
   barrier_widths: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
   centre_fraction: 0.99

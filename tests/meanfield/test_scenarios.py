@@ -135,6 +135,22 @@ def test_table_times_equal_a_single_probed_run():
     assert sol.time_reached >= t
 
 
+def test_extrapolated_traversal_time_is_richardson_of_two_runs_and_more_accurate():
+    disc = Discretisation(radius=2.0, n_cells=800, dt_time_units=0.04)
+    fine = Discretisation(radius=2.0, n_cells=800, dt_time_units=0.0025)
+    plain = Tunnel(t_max_time_units=80.0)
+    richardson = Tunnel(t_max_time_units=80.0, extrapolate_dt=True)
+
+    def time(d, tunnel):
+        return traversal_table(MODEL, d, tunnel, [0.45], [0.3])["traversal_time_units"].iloc[0]
+
+    coarse = Discretisation(radius=2.0, n_cells=800, dt_time_units=0.08)
+    t_r = time(disc, richardson)
+    assert t_r == pytest.approx(2 * time(disc, plain) - time(coarse, plain), rel=1e-12)
+    t_fine = 2 * time(fine, plain) - time(Discretisation(2.0, 800, 0.005), plain)
+    assert abs(t_r - t_fine) < 0.2 * abs(time(disc, plain) - t_fine)
+
+
 def test_short_integration_reports_not_reached():
     t = table([0.45], [0.6], t_max_time_units=20.0)
     assert t["status"].iloc[0] == "not_reached"

@@ -49,8 +49,10 @@ def test_paper_rows_cover_figure_4(smoke_run):
 def test_accuracy_table_marks_the_defaults(smoke_run):
     table = pd.read_csv(smoke_run / "results/accuracy/meanfield.csv")
     check_table(table)
-    assert table.groupby("knob")["is_default"].sum().eq(1).all()
-    assert table["knob"].nunique() == 2
+    defaults = table.groupby("knob")["is_default"].sum()
+    # the default grid, and the default step on the curve of the default time treatment
+    assert defaults.max() == 1 and defaults.sum() == 2
+    assert table["knob"].nunique() == 3
     for knob, curve in table.groupby("knob"):
         err = curve.sort_values("knob_value")["error"].to_numpy()
         # finer grids (larger N) and smaller steps (smaller dt) are more accurate

@@ -13,6 +13,5 @@ def toy_stack():
 @pytest.fixture(scope="session")
 def toy_training():
     return [
-        generate(toy_params(side_um=28.0, voxel_um=0.5), seed=3, replicate=r, scene="train")
-        for r in range(2)
+        generate(toy_params(side_um=28.0, voxel_um=0.5), seed=3, replicate=r, scene="train") for r in range(2)
     ]

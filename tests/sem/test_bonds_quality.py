@@ -102,9 +102,7 @@ def _ari_reference(a, b):
 def test_ari_matches_pair_counting(a, seed):
     rng = np.random.default_rng(seed)
     b = rng.integers(0, 4, len(a))
-    assert adjusted_rand_index(np.array(a), b) == pytest.approx(
-        _ari_reference(a, list(b)), abs=1e-12
-    )
+    assert adjusted_rand_index(np.array(a), b) == pytest.approx(_ari_reference(a, list(b)), abs=1e-12)
     perm = rng.permutation(5)
     assert adjusted_rand_index(np.array(a), perm[np.array(a)]) == pytest.approx(1.0)
 

@@ -1,11 +1,13 @@
 """Branch surfaces, hull penetration and coordination; the chain end to end on toy stacks."""
 
 import numpy as np
+import pandas as pd
 import pytest
 import trimesh
 
 from tangle.geometry.bodies import Body
 from tangle.sem.analysis import coordination_summary, entangled_selection, evaluate
+from tangle.sem.bonds import branches
 from tangle.sem.branches import (
     BranchGeometryParams,
     branch_geometries,
@@ -14,6 +16,7 @@ from tangle.sem.branches import (
     write_meshes,
 )
 from tangle.sem.chain import ChainParams, calibrate, run_chain
+from tangle.sem.quality import match_cells, partition_scores
 from tangle.sem.segment import SegmentParams
 
 
@@ -77,18 +80,26 @@ def test_meshes_are_written_in_xyz_order(tmp_path):
     assert body.solid.volume == pytest.approx(mesh.volume, rel=0.1)
 
 
-def test_chain_recovers_most_of_the_partition(toy_stack, toy_training):
+def test_chain_beats_trivial_partitions(toy_stack, toy_training):
+    """Calibrated on two toy stacks, the chain recovers cells and bonds well and the branch
+    partition far better than "every touching pair is bonded" or "no bonds"."""
     params = ChainParams(SegmentParams(marker_depth_um=0.5))
     model = calibrate(toy_training, params)
     result = run_chain(toy_stack.image, toy_stack.voxel_um, model, params)
     assert result.bonds.child.is_unique
     assert result.branch_labels.max() == result.branch.max() + 1
-    geometry = BranchGeometryParams(min_branch_cells=3)
-    row = evaluate(toy_stack, model, params, geometry)
+    row = evaluate(toy_stack, model, params, BranchGeometryParams(min_branch_cells=3))
     assert row["ap50"] > 0.9
     assert row["bond_precision"] > 0.75 and row["bond_recall"] > 0.7
-    assert row["ari"] > 0.5
-    assert 0 <= row["branches_exact_share"] <= 1
+    match = match_cells(toy_stack.labels, result.labels)
+    touching = result.pairs[result.pairs.direct_area_um2 > 0]
+    all_bonded = branches(len(result.shapes), pd.DataFrame({"mother": touching.a, "child": touching.b}))
+    no_bonds = np.arange(len(result.shapes))
+    base_all = partition_scores(toy_stack.cells, match, all_bonded)
+    base_none = partition_scores(toy_stack.cells, match, no_bonds)
+    assert row["ari"] > max(base_all["ari"], base_none["ari"]) + 0.3
+    assert row["branches_exact_share"] > base_none["branches_exact_share"]
+    assert row["branches_exact_share"] > base_all["branches_exact_share"] + 0.2
     # the same inputs give the same result
     again = run_chain(toy_stack.image, toy_stack.voxel_um, model, params)
     np.testing.assert_array_equal(again.branch_labels, result.branch_labels)

@@ -65,8 +65,7 @@ def _reference_overlap(c1, u1, a1, b1, c2, u2, a2, b2, probe, shrink):
         return (s / (a * shrink)) ** 2 + (r / (b * shrink)) ** 2 < 1.0
 
     return bool(
-        inside(pts(c1, u1, a1, b1), c2, u2, a2, b2).any()
-        or inside(pts(c2, u2, a2, b2), c1, u1, a1, b1).any()
+        inside(pts(c1, u1, a1, b1), c2, u2, a2, b2).any() or inside(pts(c2, u2, a2, b2), c1, u1, a1, b1).any()
     )
 
 
@@ -103,9 +102,7 @@ def test_rasterise_matches_numpy_reference():
     b = np.array([1.0, 1.0, 0.8])
     origin, voxel, shape = np.array([0.1, 0.2, 0.3]), np.array([0.3, 0.25, 0.35]), (20, 26, 24)
     band = 0.8
-    lab1, d1, lab2, d2 = rasterise_nearest_two(
-        centres, axes, a, b, origin, voxel, np.array(shape), band
-    )
+    lab1, d1, lab2, d2 = rasterise_nearest_two(centres, axes, a, b, origin, voxel, np.array(shape), band)
     grid = np.stack(
         np.meshgrid(*[origin[k] + voxel[k] * np.arange(shape[k]) for k in range(3)], indexing="ij"),
         -1,

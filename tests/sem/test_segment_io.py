@@ -95,11 +95,13 @@ def test_blockwise_segmentation_matches_whole_volume(toy_stack, tmp_path):
     Zarr, agree with the whole-volume segmentation."""
     params = SegmentParams(marker_depth_um=0.5)
     whole = segment_cells(toy_stack.image, toy_stack.voxel_um, params)
-    src = create_zarr(tmp_path / "in.zarr", toy_stack.image.shape, np.uint8, toy_stack.voxel_um,
-                      chunks=(16, 16, 16))
+    src = create_zarr(
+        tmp_path / "in.zarr", toy_stack.image.shape, np.uint8, toy_stack.voxel_um, chunks=(16, 16, 16)
+    )
     src[...] = toy_stack.image
-    out = create_zarr(tmp_path / "out.zarr", toy_stack.image.shape, np.int32, toy_stack.voxel_um,
-                      chunks=(16, 16, 16))
+    out = create_zarr(
+        tmp_path / "out.zarr", toy_stack.image.shape, np.int32, toy_stack.voxel_um, chunks=(16, 16, 16)
+    )
     n = segment_blockwise(read_stack(tmp_path / "in.zarr"), out, params, core_voxels=24)
     labels = np.asarray(out[...])
     assert n == labels.max() == len(np.unique(labels)) - 1  # every owned cell written, once

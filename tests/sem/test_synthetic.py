@@ -1,13 +1,15 @@
 """Synthetic stacks: budding rules, steric rejection, fracture into branches, rendering, truth."""
 
 import numpy as np
+import pandas as pd
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import ndimage
 
 from tangle.rng import generator
-from tangle.sem.cluster import Cells, ClusterParams, branch_of, fracture, grow
+from tangle.sem.bonds import branches
+from tangle.sem.cluster import Cells, ClusterParams, fracture, grow
 from tangle.sem.render import RenderParams, render
 from tangle.sem.synthetic import SyntheticParams, generate, toy_params
 
@@ -35,9 +37,7 @@ def test_daughters_sit_on_their_mothers_along_the_normal(grown):
     rel = c.site[d] - c.centre[m]
     s = np.einsum("ij,ij->i", rel, c.axis[m])
     r = np.linalg.norm(rel - s[:, None] * c.axis[m], axis=1)
-    np.testing.assert_allclose(
-        (s / c.half_length[m]) ** 2 + (r / c.half_width[m]) ** 2, 1.0, atol=1e-9
-    )
+    np.testing.assert_allclose((s / c.half_length[m]) ** 2 + (r / c.half_width[m]) ** 2, 1.0, atol=1e-9)
     # the daughter's axis is the mother's outward surface normal there
     normal = s[:, None] / c.half_length[m, None] ** 2 * c.axis[m] + (
         (rel - s[:, None] * c.axis[m]) / c.half_width[m, None] ** 2
@@ -46,9 +46,7 @@ def test_daughters_sit_on_their_mothers_along_the_normal(grown):
     np.testing.assert_allclose(np.einsum("ij,ij->i", normal, c.axis[d]), 1.0, atol=1e-9)
     # and its proximal pole reaches neck_overlap_um into the mother
     pole = c.centre[d] - c.half_length[d, None] * c.axis[d]
-    np.testing.assert_allclose(
-        np.linalg.norm(pole - c.site[d], axis=1), p.neck_overlap_um, atol=1e-9
-    )
+    np.testing.assert_allclose(np.linalg.norm(pole - c.site[d], axis=1), p.neck_overlap_um, atol=1e-9)
 
 
 def test_budding_angles_and_scar_exclusion(grown):
@@ -61,12 +59,10 @@ def test_budding_angles_and_scar_exclusion(grown):
     first = np.array([np.flatnonzero(c.mother == mm)[0] == dd for dd, mm in zip(d, m, strict=True)])
     later = ~first
     assert np.all(
-        (polar[later] > p.later_bud_polar_deg - 1e-6)
-        & (polar[later] < p.later_bud_polar_deg + 1e-6)
+        (polar[later] > p.later_bud_polar_deg - 1e-6) & (polar[later] < p.later_bud_polar_deg + 1e-6)
     )
     assert np.all(
-        (polar[first] <= p.first_bud_max_deg + 1e-6)
-        | (np.abs(polar[first] - p.later_bud_polar_deg) < 1e-6)
+        (polar[first] <= p.first_bud_max_deg + 1e-6) | (np.abs(polar[first] - p.later_bud_polar_deg) < 1e-6)
     )
     d_ref = p.mean_diameter_um
     for mother in np.unique(m):
@@ -87,9 +83,7 @@ def test_first_buds_mostly_at_the_distal_pole():
         m = c.mother[d]
         s = np.einsum("ij,ij->i", c.site[d] - c.centre[m], c.axis[m])
         polar = np.degrees(np.arccos(np.clip(s / c.half_length[m], -1, 1)))
-        first = np.array(
-            [np.flatnonzero(c.mother == mm)[0] == dd for dd, mm in zip(d, m, strict=True)]
-        )
+        first = np.array([np.flatnonzero(c.mother == mm)[0] == dd for dd, mm in zip(d, m, strict=True)])
         shares.extend(polar[first] <= p.first_bud_max_deg + 1e-6)
     assert len(shares) >= 60
     assert 0.6 < np.mean(shares) < 0.95
@@ -107,8 +101,7 @@ def test_no_cell_overlaps_another_but_its_mother(grown):
         v = t / np.linalg.norm(t)
         w = np.cross(u, v)
         pts = c.centre[i] + shrink * (
-            c.half_length[i] * ball[:, :1] * u
-            + c.half_width[i] * (ball[:, 1:2] * v + ball[:, 2:] * w)
+            c.half_length[i] * ball[:, :1] * u + c.half_width[i] * (ball[:, 1:2] * v + ball[:, 2:] * w)
         )
         for j in range(c.n):
             if j == i or c.mother[i] == j or c.mother[j] == i:
@@ -132,7 +125,8 @@ def test_fracture_gives_one_branch_per_broken_bond(n, size, seed):
     rng = np.random.default_rng(seed)
     cells = _tree(n, rng)
     fracture(cells, rng, size)
-    branch = branch_of(cells.mother, ~cells.broken)
+    intact = np.flatnonzero((cells.mother >= 0) & ~cells.broken)
+    branch = branches(n, pd.DataFrame({"mother": cells.mother[intact] + 1, "child": intact + 1}))
     assert branch.max() + 1 == 1 + cells.broken.sum()
     # every intact bond stays inside one branch, every broken one separates two
     d = np.flatnonzero(cells.mother >= 0)

@@ -90,6 +90,10 @@ properties:
     maximum: 1000
     default: 4.0
     description: fewer cells per barrier decay length (or fewer than 2 across the barrier) flags the barrier as unresolved and warns (cells)
+  extrapolate_dt:
+    type: boolean
+    default: true
+    description: Richardson-extrapolate traversal times to dt -> 0 from runs at dt_time_units and twice it (1.5x the cost; the scheme is first order in dt, the accuracy target shows the gain) (true/false)
   barrier_densities:
     type: array
     minItems: 1

@@ -36,9 +36,7 @@ def render_branches(ax, meshes: list[trimesh.Trimesh], colours, title: str) -> N
     for mesh, colour in zip(meshes, colours, strict=True):
         shade = 0.55 + 0.45 * np.abs(mesh.face_normals @ light)
         rgb = np.array(plt.matplotlib.colors.to_rgb(colour))
-        coll = Poly3DCollection(
-            mesh.vertices[mesh.faces], facecolors=shade[:, None] * rgb, linewidths=0
-        )
+        coll = Poly3DCollection(mesh.vertices[mesh.faces], facecolors=shade[:, None] * rgb, linewidths=0)
         ax.add_collection3d(coll)
     centre, half = 0.5 * (lo + hi), 0.5 * float(np.max(hi - lo))
     ax.set_xlim(centre[0] - half, centre[0] + half)
@@ -102,6 +100,7 @@ def draw(
     )
     ax.set_xlabel("coordination number z (other branches' convex hulls penetrated)")
     ax.set_ylabel("branches")
+    ax.yaxis.set_major_locator(plt.MaxNLocator(integer=True))
     ax.legend(loc="upper right")
     panel_label(ax, "f")
 
@@ -121,9 +120,7 @@ def draw(
         lines.append(f"{name}: {q[col].mean():.2f} ({q[col].min():.2f}-{q[col].max():.2f})")
     exact = int(q.partition_exact.astype(bool).sum())
     lines.append(f"stacks with exact partition: {exact} of {len(q)}")
-    ax.text(
-        0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=8, transform=ax.transAxes
-    )
+    ax.text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=8, transform=ax.transAxes)
     suptitle(
         fig,
         "Figure 2b, f: entangled branches of an SEM stack and their coordination numbers",

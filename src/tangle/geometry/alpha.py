@@ -31,7 +31,7 @@ def _circumradii(pts: np.ndarray, tets: np.ndarray) -> np.ndarray:
     return np.where(np.isfinite(r), r, np.inf)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # holds arrays: identity comparison
 class AlphaShape:
     """Kept Delaunay tetrahedra of ``points`` for radius ``alpha`` (length units)."""
 

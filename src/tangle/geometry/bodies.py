@@ -33,7 +33,7 @@ from tangle.geometry.solid import (
 SURFACE_POINTS_PER_ELLIPSOID = 300
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # holds arrays: identity comparison
 class Body:
     """A rigid body. ``points`` (body frame) sample its boundary; ``solid`` is its voxel solid."""
 

@@ -135,7 +135,7 @@ class StaticField:
         return self._collision
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # holds arrays: identity comparison
 class MovingSamples:
     """Body-frame sample points with volume weights, grouped into bricks (``brick_voxels``^3
     voxels), chunks (8^3) and super-chunks (32^3); each group has a bounding ball and its total

@@ -22,7 +22,7 @@ from tangle.geometry import kernels_hull as _k
 FLAT_RELATIVE_EXTENT = 1e-9
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # holds arrays: identity comparison
 class ConvexHull:
     """Half-space form of a convex hull (length units of the input points)."""
 

@@ -25,7 +25,7 @@ def _as_vector(value, name: str, size: int) -> np.ndarray:
     return arr
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # holds arrays: identity comparison
 class Pose:
     """Rotation (unit quaternion (w, x, y, z)) and ``translation`` (length units)."""
 

@@ -9,10 +9,10 @@
   (Richardson extrapolation; clipped at 0).
 * :func:`collides`: conservative yes/no with early exit. Boundary samples of the moving body are
   looked up in the static occupancy dilated by one voxel, so any overlap of positive volume is
-  reported (no missed collisions); gaps narrower than about two voxels may be reported as
-  collisions too (see the accuracy tables). Containment counts: a moving body wholly inside a
-  static one hits it with its boundary; a static component wholly inside the moving body is caught
-  by its reference point.
+  reported (no missed collisions); gaps up to about 3.5 voxels (worst case; 1.5 to 3 voxels
+  measured) may be reported as collisions too (see the accuracy tables). Containment counts: a
+  moving body wholly inside a static one hits it with its boundary; a static component wholly
+  inside the moving body is caught by its reference point.
 """
 
 from __future__ import annotations

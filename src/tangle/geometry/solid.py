@@ -18,7 +18,7 @@ from tangle.geometry import kernels_voxelize as _kv
 PAD_VOXELS = 2
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # holds arrays: identity comparison
 class VoxelSolid:
     """Fractional occupancy grid; ``origin`` and ``spacing`` in the body's length unit."""
 

@@ -28,7 +28,7 @@ FLUSH_DENSITY = 1e-300
 
 @njit(cache=True)
 def logistic_factors(static, k, phi_s, dt, num, den, gain):
-    """Per-cell factors of the exact logistic map over ``dt`` (see :func:`_logistic_cell`), with
+    """Per-cell factors of the exact logistic map over ``dt`` (see :func:`_logistic_factor`), with
     a = K (1 - static/phi_s): for a <= 0 num = e^{a dt}, den = 1, gain = (K/phi_s)(e^{a dt} - 1)/a;
     for a > 0 (divided through by e^{a dt}, so stiff K cannot overflow) num = 1, den = e^{-a dt},
     gain = (K/phi_s)(1 - e^{-a dt})/a. Continuous at a = 0."""
@@ -46,61 +46,47 @@ def logistic_factors(static, k, phi_s, dt, num, den, gain):
 
 
 @njit(cache=True)
-def _logistic_cell(rho, j, num, den, gain):
-    """Exact logistic map of cell j over the step of :func:`logistic_factors`, in place.
+def _logistic_factor(s, num, den, gain):
+    """Factor by which the exact logistic map scales a cell whose evolving fields sum to ``s``.
 
     All evolving fields share the per-capita rate, so their sum S obeys a logistic equation with
     rate a = K (1 - static/phi_s): S(dt) = S e^{a dt} / (1 + S (K/phi_s)(e^{a dt} - 1)/a), and each
-    field keeps its share of S.
+    field keeps its share of S. Scalar arguments only: helpers taking arrays are not inlined and
+    would pay atomic reference counting on every cell.
     """
-    n_fields = rho.shape[0]
-    s = 0.0
-    for i in range(n_fields):
-        s += rho[i, j]
-    if s > 0.0:
-        f = num[j] / (den[j] + s * gain[j])
-        for i in range(n_fields):
-            rho[i, j] *= f
+    return num / (den + s * gain) if s > 0.0 else 1.0
 
 
 @njit(cache=True)
-def _finish_cell(rho, j, static, phi_max, num, den, gain):
-    """Second half of a step for cell j: False if the diffused sum breaks phi_max, else the logistic
-    half step and a rescale of round-off excess (< BOUND_RTOL) down to phi_max."""
-    n_fields = rho.shape[0]
-    s = static[j]
-    for i in range(n_fields):
-        s += rho[i, j]
-    if s > phi_max * (1.0 + BOUND_RTOL):
-        return False
-    _logistic_cell(rho, j, num, den, gain)
-    s = 0.0
-    for i in range(n_fields):
-        s += rho[i, j]
-    room = phi_max - static[j]
-    if s > room and s > 0.0:
+def _finish_factor(s, static, phi_max, num, den, gain):
+    """Scale factor of the second half of a step for a cell whose diffused evolving sum is ``s``:
+    the logistic half step, then a rescale of round-off excess (< BOUND_RTOL) down to phi_max."""
+    f = _logistic_factor(s, num, den, gain)
+    room = phi_max - static
+    if s * f > room and s > 0.0:
         f = max(room, 0.0) / s
-        for i in range(n_fields):
-            rho[i, j] *= f
-    return True
+    return f
 
 
 @njit(cache=True)
 def strang_step(rho, backup, static, num, den, gain, d0, phi_max, dt, w_lo, w_hi, c_prime):
     """One Strang step in place, fused into two sweeps over the cells: (1) copy to ``backup``,
     logistic half step, diffusivity D_j = D0 (1 - S_j/phi_max) from the half-stepped state and
-    forward elimination of the backward-Euler system (I - dt D L) x = rho; (2) back substitution
-    (results below FLUSH_DENSITY set to 0), bound check and the second logistic half step.
-    Returns False (state partly updated; restore ``backup``) when the diffused sum would exceed
-    phi_max. ``num``/``den``/``gain`` are :func:`logistic_factors` of dt/2; ``c_prime`` is work."""
+    forward elimination of the backward-Euler system (I - dt D L) x = rho; (2) back substitution,
+    bound check and the second logistic half step. Returns False (state partly updated; restore
+    ``backup``) when the diffused sum would exceed phi_max. Values below FLUSH_DENSITY in either
+    sweep are set to 0. ``num``/``den``/``gain`` are :func:`logistic_factors` of dt/2; ``c_prime``
+    is work."""
     n_fields, n_cells = rho.shape
     for j in range(n_cells):
+        s = 0.0
         for i in range(n_fields):
             backup[i, j] = rho[i, j]
-        _logistic_cell(rho, j, num, den, gain)
-        s = static[j]
-        for i in range(n_fields):
             s += rho[i, j]
+        f = _logistic_factor(s, num[j], den[j], gain[j])
+        for i in range(n_fields):
+            rho[i, j] *= f
+        s = static[j] + s * f
         d = d0 * (1.0 - s / phi_max)
         if d < 0.0:
             d = 0.0
@@ -112,22 +98,32 @@ def strang_step(rho, backup, static, num, den, gain, d0, phi_max, dt, w_lo, w_hi
         inv = 1.0 / denom
         c_prime[j] = hi * inv
         for i in range(n_fields):
-            if j > 0:
-                rho[i, j] = (rho[i, j] - lo * rho[i, j - 1]) * inv
-            else:
-                rho[i, j] *= inv
-    last = n_cells - 1
-    for i in range(n_fields):
-        if rho[i, last] < FLUSH_DENSITY:
-            rho[i, last] = 0.0
-    for j in range(last - 1, -1, -1):
-        for i in range(n_fields):
-            x = rho[i, j] - c_prime[j] * rho[i, j + 1]
+            x = (rho[i, j] - lo * rho[i, j - 1]) * inv if j > 0 else rho[i, j] * inv
+            # the eliminated values decay geometrically ahead of a front: keep them out of the
+            # (very slow) subnormal range
             rho[i, j] = x if x >= FLUSH_DENSITY else 0.0
-        # cell j + 1 is no longer needed by the substitution: finish it
-        if not _finish_cell(rho, j + 1, static, phi_max, num, den, gain):
+    limit = phi_max * (1.0 + BOUND_RTOL)
+    s_next = 0.0
+    for j in range(n_cells - 1, -1, -1):
+        s = 0.0
+        for i in range(n_fields):
+            x = rho[i, j] - c_prime[j] * rho[i, j + 1] if j < n_cells - 1 else rho[i, j]
+            x = x if x >= FLUSH_DENSITY else 0.0
+            rho[i, j] = x
+            s += x
+        if static[j] + s > limit:
             return False
-    return _finish_cell(rho, 0, static, phi_max, num, den, gain)
+        # the second half step goes to cell j + 1, whose diffused value the substitution no
+        # longer needs; cell 0 after the loop
+        if j < n_cells - 1:
+            f = _finish_factor(s_next, static[j + 1], phi_max, num[j + 1], den[j + 1], gain[j + 1])
+            for i in range(n_fields):
+                rho[i, j + 1] *= f
+        s_next = s
+    f = _finish_factor(s_next, static[0], phi_max, num[0], den[0], gain[0])
+    for i in range(n_fields):
+        rho[i, 0] *= f
+    return True
 
 
 @njit(cache=True)

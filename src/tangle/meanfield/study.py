@@ -7,8 +7,7 @@ from __future__ import annotations
 
 import math
 import time
-import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
@@ -17,8 +16,8 @@ from tangle.config import parameters_from
 from tangle.meanfield.growth import Seed, grow
 from tangle.meanfield.model import Model
 from tangle.meanfield.push import closest_approach, push_through_threshold
-from tangle.meanfield.solver import Discretisation
-from tangle.meanfield.tunnel import ResolutionWarning, Tunnel, grow_through, traversal_table
+from tangle.meanfield.solver import Discretisation, Probe, integrate
+from tangle.meanfield.tunnel import Tunnel, grow_through, step_barrier, traversal_table
 from tangle.paper import Reproduced
 
 PANEL = "mean-field traversal time (sigma0 = {s}, w = {w})"
@@ -42,6 +41,7 @@ class MeanFieldStudy:
     threshold_fraction: float = 0.1
     t_max_time_units: float = 200.0
     min_cells_per_decay_length: float = 4.0
+    extrapolate_dt: bool = True
     barrier_densities: tuple[float, ...] = (
         0.0,
         0.05,
@@ -132,6 +132,7 @@ class MeanFieldStudy:
             self.threshold_fraction,
             self.t_max_time_units,
             self.min_cells_per_decay_length,
+            self.extrapolate_dt,
         )
 
 
@@ -210,14 +211,7 @@ def tunnel_panel(study: MeanFieldStudy) -> pd.DataFrame:
         centre=study.barrier_centre,
         centre_fraction=study.fig4a_barrier_centre_fraction,
     )
-    run_tunnel = Tunnel(
-        tunnel.barrier_centre,
-        tunnel.seed,
-        tunnel.probe_offset,
-        tunnel.threshold_fraction,
-        study.fig4a_t_max_time_units,
-        tunnel.min_cells_per_decay_length,
-    )
+    run_tunnel = replace(tunnel, t_max_time_units=study.fig4a_t_max_time_units)
     times, snaps = grow_through(model, disc, run_tunnel, shell.profile, study.fig4a_snapshots)
     r = disc.grid.centres
     rows = [pd.DataFrame({"r": r, "curve": "barrier", "time_units": 0.0, "density": shell.profile})]
@@ -244,15 +238,7 @@ def divergence_scans(study: MeanFieldStudy) -> pd.DataFrame:
     """Long integrations on a fine grid for the paper rows: traversal time against sigma0 at
     divergence_width (scan "density"), and against width at accuracy_density (scan "width")."""
     disc = Discretisation(study.radius, study.divergence_n_cells, study.dt_time_units)
-    t = study.tunnel
-    tunnel = Tunnel(
-        t.barrier_centre,
-        t.seed,
-        t.probe_offset,
-        t.threshold_fraction,
-        study.divergence_t_max_time_units,
-        t.min_cells_per_decay_length,
-    )
+    tunnel = replace(study.tunnel, t_max_time_units=study.divergence_t_max_time_units)
     density = traversal_table(
         study.model, disc, tunnel, study.divergence_densities, [study.divergence_width]
     )
@@ -265,62 +251,59 @@ def divergence_scans(study: MeanFieldStudy) -> pd.DataFrame:
 
 
 def _solve_time(model, disc, tunnel, density, width) -> tuple[float, float]:
-    start = time.perf_counter()
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", ResolutionWarning)
-        t = traversal_table(model, disc, tunnel, [density], [width])
-    return float(t["traversal_time_units"].iloc[0]), time.perf_counter() - start
+    """Traversal time and the CPU time (s) of one serial solve (the same probe as
+    :func:`~tangle.meanfield.tunnel.traversal_table`); CPU time is robust against other load."""
+    barrier = step_barrier(disc, tunnel, density, width)
+    probe = Probe(field=0, r=tunnel.barrier_centre + 0.5 * width + tunnel.probe_offset,
+                  threshold=tunnel.threshold_fraction * model.phi_s, stop=True)
+    seed = tunnel.seed.profile(disc.grid)[None, :]
+    start = time.process_time()
+    sol = integrate(model, disc, seed, tunnel.t_max_time_units, static=barrier, probe=probe)
+    return sol.crossing_time, time.process_time() - start
 
 
 def accuracy_rows(study: MeanFieldStudy) -> list[dict]:
     """Traversal-time error against cost for the representative barrier (accuracy_density,
-    accuracy_width): grid cells N at the finest time step (error against the reference grid at that
-    step), and time step dt on the reference grid (error against the Richardson extrapolation
-    dt -> 0, the scheme being first order in dt). The defaults n_cells and dt_time_units are always
-    among the settings (and marked). Rows for
+    accuracy_width), three knobs: grid cells N at the finest time step dt_f (error against the
+    reference grid at dt_f); time step dt of plain first-order runs on the reference grid, and the
+    same with Richardson extrapolation in dt (extrapolate_dt), both against the dt -> 0 limit
+    2 t(dt_f/2) - t(dt_f) on the reference grid. The defaults (n_cells, dt_time_units with the
+    configured extrapolate_dt) are always among the settings and marked. Rows for
     :func:`tangle.accuracy.accuracy_table`."""
-    model, tunnel = study.model, study.tunnel
+    model, tunnel = study.model, replace(study.tunnel, extrapolate_dt=False)
     s, w = study.accuracy_density, study.accuracy_width
-    dt_fine = min(study.accuracy_dt_time_units)
+    dts = sorted({*study.accuracy_dt_time_units, study.dt_time_units}, reverse=True)
+    dt_fine = dts[-1]
     n_ref = study.accuracy_reference_n_cells
-    # warm up the compiled kernels so wall times measure solving only
+    # warm up the compiled kernels so the times measure solving only
     _solve_time(model, Discretisation(study.radius, 50, study.dt_time_units), tunnel, 0.0, 0.0)
-    t_ref_grid, _ = _solve_time(model, Discretisation(study.radius, n_ref, dt_fine), tunnel, s, w)
-    t_half, _ = _solve_time(model, Discretisation(study.radius, n_ref, dt_fine / 2), tunnel, s, w)
-    t_ref = 2 * t_half - t_ref_grid
-    panel = PANEL.format(s=s, w=w)
-    common = {
-        "panel": panel,
-        "error_label": "relative error of traversal time",
-        "cost_label": "wall time per solve (s, 1 thread)",
-    }
+    plain = {dt: _solve_time(model, Discretisation(study.radius, n_ref, dt), tunnel, s, w)
+             for dt in sorted({*dts, *(2 * dt for dt in dts), dt_fine / 2})}
+    t_ref_grid = plain[dt_fine][0]
+    t_ref = 2 * plain[dt_fine / 2][0] - t_ref_grid
+    common = {"panel": PANEL.format(s=s, w=w), "error_label": "relative error of traversal time",
+              "cost_label": "CPU time per solve (s, 1 thread)"}
+    note_dt = f"reference: 2 t(dt/2) - t(dt) at dt = {dt_fine:g} on N = {n_ref}: t = {t_ref:.6g}"
+
+    def row(knob, value, t, t_exact, cost, default, note):
+        error = abs(t - t_exact) / t_exact if math.isfinite(t) else math.nan
+        return {**common, "knob": knob, "knob_value": value, "error": error, "cost": cost,
+                "is_default": default, "note": note}
+
     rows = []
     for n in sorted({*study.accuracy_n_cells, study.n_cells}):
         t, cost = _solve_time(model, Discretisation(study.radius, n, dt_fine), tunnel, s, w)
-        rows.append(
-            {
-                **common,
-                "knob": f"grid cells N (dt = {dt_fine:g})",
-                "knob_value": n,
-                "error": abs(t - t_ref_grid) / t_ref_grid if math.isfinite(t) else math.nan,
-                "cost": cost,
-                "is_default": n == study.n_cells,
-                "note": f"reference N = {n_ref} at the same dt: t = {t_ref_grid:.6g}",
-            }
-        )
-    for dt in sorted({*study.accuracy_dt_time_units, study.dt_time_units}, reverse=True):
-        t, cost = _solve_time(model, Discretisation(study.radius, n_ref, dt), tunnel, s, w)
-        rows.append(
-            {
-                **common,
-                "knob": f"time step dt (N = {n_ref})",
-                "knob_value": dt,
-                "error": abs(t - t_ref) / t_ref if math.isfinite(t) else math.nan,
-                "cost": cost,
-                "is_default": dt == study.dt_time_units,
-                "note": f"reference: Richardson dt -> 0 on N = {n_ref}: t = {t_ref:.6g}",
-            }
-        )
+        rows.append(row(f"grid cells N (dt = {dt_fine:g})", n, t, t_ref_grid, cost,
+                        n == study.n_cells,
+                        f"reference N = {n_ref} at the same dt: t = {t_ref_grid:.6g}"))
+    for dt in dts:
+        t, cost = plain[dt]
+        rows.append(row(f"time step dt, first order (N = {n_ref})", dt, t, t_ref, cost,
+                        dt == study.dt_time_units and not study.extrapolate_dt, note_dt))
+        (t2, cost2) = plain[2 * dt]
+        rows.append(row(f"time step dt, Richardson 2 t(dt) - t(2 dt) (N = {n_ref})", dt,
+                        2 * t - t2, t_ref, cost + cost2,
+                        dt == study.dt_time_units and study.extrapolate_dt, note_dt))
     return rows
 
 

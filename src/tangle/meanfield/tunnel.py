@@ -46,7 +46,11 @@ class ResolutionWarning(UserWarning):
 
 @dataclass(frozen=True)
 class Tunnel:
-    """Set-up of the tunnelling scenario; lengths in length units, times in time_units."""
+    """Set-up of the tunnelling scenario; lengths in length units, times in time_units.
+
+    ``extrapolate_dt``: traversal times Richardson-extrapolated to dt -> 0 from runs at the nominal
+    step and at twice it, t = 2 t(dt) - t(2 dt) (the scheme is first order in dt), for 1.5 times
+    the cost of one run."""
 
     barrier_centre: float = 1.0
     seed: Seed = Seed()
@@ -54,8 +58,11 @@ class Tunnel:
     threshold_fraction: float = 0.1
     t_max_time_units: float = 200.0
     min_cells_per_decay_length: float = 4.0
+    extrapolate_dt: bool = False
 
     def __post_init__(self):
+        if not isinstance(self.extrapolate_dt, bool):
+            raise TypeError(f"extrapolate_dt must be a bool, got {self.extrapolate_dt!r}")
         if not isinstance(self.seed, Seed):
             raise TypeError(f"seed must be a Seed, got {type(self.seed).__name__}")
         checks = (
@@ -116,7 +123,7 @@ def traversal_table(
     """Traversal times for every (sigma0, w) pair of ``densities`` x ``widths``, one row each, run
     in parallel (numba threads). Columns: barrier_density, barrier_width, traversal_time_units (inf
     when not traversed), normalised_time (t / t_max), status, decay_length, cells_per_decay_length,
-    resolved, n_steps, n_rejected."""
+    resolved, extrapolated (Richardson in dt applied), n_steps, n_rejected (of all runs)."""
     densities = [float(s) for s in np.atleast_1d(densities)]
     widths = [float(w) for w in np.atleast_1d(widths)]
     grid = disc.grid
@@ -148,26 +155,20 @@ def traversal_table(
     # longest first (tunnelling time grows like w / lambda), handed out one case at a time
     cost = [w / max(model.decay_length(s), 1e-300) for s, w in cases]
     order = np.argsort(cost, kind="stable")[::-1]
-    out = np.zeros((len(cases), 6))
     w_lo, w_hi = grid.laplacian_weights
-    with numba.parallel_chunksize(1):
-        _kernels.integrate_many(
-            rho0[order],
-            statics[order],
-            float(model.growth_rate),
-            float(model.diffusivity),
-            float(model.phi_s),
-            float(model.phi_max),
-            float(disc.dt_time_units),
-            float(disc.dt_min_time_units),
-            float(tunnel.t_max_time_units),
-            w_lo,
-            w_hi,
-            probes[order],
-            thresholds[order],
-            out,
-        )
-    out[order] = out.copy()
+
+    def run(dt):
+        out = np.zeros((len(cases), 6))
+        with numba.parallel_chunksize(1):
+            _kernels.integrate_many(
+                rho0[order], statics[order], float(model.growth_rate), float(model.diffusivity),
+                float(model.phi_s), float(model.phi_max), float(dt), float(disc.dt_min_time_units),
+                float(tunnel.t_max_time_units), w_lo, w_hi, probes[order], thresholds[order], out)
+        out[order] = out.copy()
+        return out
+
+    out = run(disc.dt_time_units)
+    coarse = run(2 * disc.dt_time_units) if tunnel.extrapolate_dt else None
     rows = []
     for c, (s, w) in enumerate(cases):
         t_cross, _, n_steps, n_rejected, status, probe_end = out[c]
@@ -176,8 +177,13 @@ def traversal_table(
                 f"barrier (sigma0={s}, w={w}): the phi_max bound needed a step below "
                 f"dt_min_time_units={disc.dt_min_time_units}"
             )
+        extrapolated = coarse is not None and t_cross >= 0 and coarse[c, 0] >= 0
+        if coarse is not None:
+            n_steps += coarse[c, 2]
+            n_rejected += coarse[c, 3]
         if t_cross >= 0:
-            state, t = "traversed", float(t_cross)
+            state = "traversed"
+            t = 2 * float(t_cross) - float(coarse[c, 0]) if extrapolated else float(t_cross)
         elif statics[c].max() >= model.phi_max:
             state, t = "blocked", math.inf
         else:
@@ -194,6 +200,7 @@ def traversal_table(
                 "decay_length": lam,
                 "cells_per_decay_length": cells,
                 "resolved": resolved,
+                "extrapolated": extrapolated,
                 "n_steps": int(n_steps),
                 "n_rejected": int(n_rejected),
             }

@@ -54,7 +54,7 @@ class AgitationParameters:
         return max(1, int(round(self.fit_fraction * self.n_steps)))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # holds arrays: identity comparison
 class AgitationResult:
     """Trajectories (n_rep, n_steps + 1, 3), accepted moves per replicate, MSD over lags
     0..n_steps (mean and standard error over replicates), per-replicate D slopes, D_eff and its

@@ -46,7 +46,7 @@ class DragParameters:
         return np.arange(n + 1) * self.step
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # holds arrays: identity comparison
 class DragResult:
     """Directions (n, 3), distances (m,), overlap volumes (n, m), first contact (n,; NaN = none)."""
 

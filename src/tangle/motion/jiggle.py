@@ -49,7 +49,7 @@ class JiggleParameters:
             raise ValueError(f"rotation_deg must be in [0, 180], got {self.rotation_deg!r}")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # holds arrays: identity comparison
 class JiggleResult:
     """Centre distance after the first push and after each cycle, overlap volume at the same
     moments, and the number of accepted kicks."""

@@ -7,7 +7,7 @@ collision and overlap arguments are the flat-array tuples of ``tangle.geometry.q
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from tangle.geometry.kernels_field import collides, overlap_volume
 from tangle.geometry.kernels_pose import quat_from_axis_angle, quat_to_matrix, rotate_about
@@ -45,14 +45,14 @@ def agitate_one(q0, t0, com_body, translations, axes, angle_rad, use_collision, 
     return traj, accepted
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def agitate_many(q0, t0, com_body, translations, axes, angle_rad, use_collision, coll):
-    """Independent replicates over the first axis of ``translations`` / ``axes`` (parallel)."""
+    """Independent replicates over the first axis of ``translations`` / ``axes``."""
     nrep = translations.shape[0]
     n = translations.shape[1]
     trajs = np.empty((nrep, n + 1, 3))
     accepted = np.zeros(nrep, dtype=np.int64)
-    for r in prange(nrep):
+    for r in range(nrep):
         tr, acc = agitate_one(q0, t0, com_body, translations[r], axes[r], angle_rad,
                               use_collision, coll)
         trajs[r] = tr
@@ -60,13 +60,13 @@ def agitate_many(q0, t0, com_body, translations, axes, angle_rad, use_collision,
     return trajs, accepted
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def drag_overlaps(rot, t0, directions, distances, ov):
-    """Overlap volume at t0 + distance * direction for every direction (parallel) and distance."""
+    """Overlap volume at t0 + distance * direction for every direction and distance."""
     nd = directions.shape[0]
     ns = distances.shape[0]
     out = np.empty((nd, ns))
-    for k in prange(nd):
+    for k in range(nd):
         t = np.empty(3)
         for j in range(ns):
             for i in range(3):

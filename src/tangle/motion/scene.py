@@ -23,7 +23,7 @@ _NEEDS_COLLISION = frozenset({"collide_reject", "push"})
 _NEEDS_VOLUME = frozenset({"collide_anneal", "drag"})
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # holds arrays: identity comparison
 class Scene:
     """``bodies[moving]`` moves; the others are static. ``length_unit`` names the bodies' unit."""
 

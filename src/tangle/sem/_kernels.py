@@ -38,9 +38,7 @@ def spheroid_distance(s, r, a, b):
 
 
 @njit(cache=True)
-def spheroid_overlaps(
-    c, u, a, b, i, centres, axes, half_lengths, half_widths, n, skip, probe, shrink
-):
+def spheroid_overlaps(c, u, a, b, i, centres, axes, half_lengths, half_widths, n, skip, probe, shrink):
     """True if spheroid i (c, u, a, b), shrunk by ``shrink``, overlaps any of the first ``n`` cells.
 
     ``probe`` holds points of the unit ball (k, 3: axial, two radial) scaled onto both shapes; cell
@@ -71,15 +69,9 @@ def spheroid_overlaps(
         bj = half_widths[j] * shrink
         for k in range(probe.shape[0]):
             # probe of the new cell inside cell j
-            px = c[0] + shrink * (
-                a * probe[k, 0] * ux + b * probe[k, 1] * vx + b * probe[k, 2] * wx
-            )
-            py = c[1] + shrink * (
-                a * probe[k, 0] * uy + b * probe[k, 1] * vy + b * probe[k, 2] * wy
-            )
-            pz = c[2] + shrink * (
-                a * probe[k, 0] * uz + b * probe[k, 1] * vz + b * probe[k, 2] * wz
-            )
+            px = c[0] + shrink * (a * probe[k, 0] * ux + b * probe[k, 1] * vx + b * probe[k, 2] * wx)
+            py = c[1] + shrink * (a * probe[k, 0] * uy + b * probe[k, 1] * vy + b * probe[k, 2] * wy)
+            pz = c[2] + shrink * (a * probe[k, 0] * uz + b * probe[k, 1] * vz + b * probe[k, 2] * wz)
             s, r = _local(
                 px,
                 py,

@@ -34,14 +34,11 @@ def _blocks(shape, core):
 
 def _grow(core, halo, shape):
     return tuple(
-        slice(max(c.start - h, 0), min(c.stop + h, s))
-        for c, h, s in zip(core, halo, shape, strict=True)
+        slice(max(c.start - h, 0), min(c.stop + h, s)) for c, h, s in zip(core, halo, shape, strict=True)
     )
 
 
-def stack_gains(
-    stack: Stack, slab: int = 64, sample_per_slice: int = 200_000, seed: int = 0
-) -> np.ndarray:
+def stack_gains(stack: Stack, slab: int = 64, sample_per_slice: int = 200_000, seed: int = 0) -> np.ndarray:
     """Drift gain of every z-slice from its median (a random pixel sample on large slices)."""
     rng = np.random.default_rng(seed)
     med = np.empty(stack.shape[0])
@@ -100,9 +97,7 @@ def segment_blockwise(
         if n == 0:
             continue
         centroids = np.array(
-            ndimage.center_of_mass(
-                np.ones_like(labels, dtype=np.uint8), labels, np.arange(1, n + 1)
-            )
+            ndimage.center_of_mass(np.ones_like(labels, dtype=np.uint8), labels, np.arange(1, n + 1))
         )
         offset = np.array([r.start for r in region])
         absolute = centroids + offset

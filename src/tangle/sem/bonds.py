@@ -90,9 +90,7 @@ class Logistic:
             return np.sum(np.logaddexp(0.0, t) - y * t) + 0.5 * l2 * np.sum(w[:-1] ** 2), grad
 
         w = minimize(loss, np.zeros(z.shape[1] + 1), jac=True, method="L-BFGS-B").x
-        return cls(
-            tuple(features), tuple(mean), tuple(scale), tuple(w[:-1]), float(w[-1]), quadratic
-        )
+        return cls(tuple(features), tuple(mean), tuple(scale), tuple(w[:-1]), float(w[-1]), quadratic)
 
 
 @dataclass(frozen=True)
@@ -115,9 +113,7 @@ class BondModel:
             {
                 "mother": np.concatenate([a, b]),
                 "child": np.concatenate([b, a]),
-                "weight": np.concatenate(
-                    [w_pair + np.log(2.0) + log_p_ab, w_pair + np.log(2.0) + log_p_ba]
-                ),
+                "weight": np.concatenate([w_pair + np.log(2.0) + log_p_ab, w_pair + np.log(2.0) + log_p_ba]),
             }
         )
 

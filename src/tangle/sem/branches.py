@@ -51,9 +51,7 @@ class BranchGeometry:
     alpha_volume_um3: float
 
 
-def surface(
-    mask: np.ndarray, voxel_um, remesh_um: float, origin_um=(0.0, 0.0, 0.0)
-) -> trimesh.Trimesh:
+def surface(mask: np.ndarray, voxel_um, remesh_um: float, origin_um=(0.0, 0.0, 0.0)) -> trimesh.Trimesh:
     """Watertight marching-cubes surface of a boolean mask (voxel 0 centred at ``origin_um``),
     sampled every ``remesh_um / voxel`` voxels (at least 1)."""
     voxel = check_voxel(voxel_um)
@@ -78,11 +76,7 @@ def branch_geometries(
     voxel = check_voxel(voxel_um)
     out = []
     for b, sl in enumerate(ndimage.find_objects(branch_labels)):
-        if (
-            sl is None
-            or b >= len(cells_per_branch)
-            or cells_per_branch[b] < params.min_branch_cells
-        ):
+        if sl is None or b >= len(cells_per_branch) or cells_per_branch[b] < params.min_branch_cells:
             continue
         origin = np.array([s.start for s in sl]) * voxel
         mesh = surface(branch_labels[sl] == b + 1, voxel, params.remesh_um, origin)

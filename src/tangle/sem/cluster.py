@@ -42,9 +42,7 @@ class ClusterParams:
         if self.volume_sd_um3 >= self.volume_um3:
             raise ValueError(f"volume_sd_um3={self.volume_sd_um3} must be < volume_um3")
         if not 1.0 <= self.aspect_ratio_min <= self.aspect_ratio:
-            raise ValueError(
-                f"aspect_ratio_min={self.aspect_ratio_min} must be in [1, aspect_ratio]"
-            )
+            raise ValueError(f"aspect_ratio_min={self.aspect_ratio_min} must be in [1, aspect_ratio]")
         if self.aspect_ratio_sd < 0:
             raise ValueError(f"aspect_ratio_sd={self.aspect_ratio_sd} must be >= 0")
         if not 0.0 <= self.first_bud_pole_prob <= 1.0:
@@ -136,9 +134,7 @@ def unit_ball_probe(count: int = 96) -> np.ndarray:
     k = np.arange(count, dtype=np.float64) + 0.5
     polar = np.arccos(1.0 - 2.0 * k / count)
     azim = np.pi * (1.0 + 5.0**0.5) * k
-    surface = np.stack(
-        [np.cos(polar), np.sin(polar) * np.cos(azim), np.sin(polar) * np.sin(azim)], 1
-    )
+    surface = np.stack([np.cos(polar), np.sin(polar) * np.cos(azim), np.sin(polar) * np.sin(azim)], 1)
     axis = np.zeros((7, 3))
     axis[:, 0] = np.linspace(-0.9, 0.9, 7)
     return np.ascontiguousarray(np.concatenate([surface, axis]))
@@ -263,9 +259,7 @@ def grow(
     )
 
 
-def fracture(
-    cells: Cells, rng: np.random.Generator, branch_cells: float, spread: float = 0.5
-) -> None:
+def fracture(cells: Cells, rng: np.random.Generator, branch_cells: float, spread: float = 0.5) -> None:
     """Break bonds so every tree falls into branches of about ``branch_cells`` cells (in place).
 
     Post-order over each tree: once a subtree holds at least its drawn target size (uniform in
@@ -289,15 +283,3 @@ def fracture(
                 size[i] += size[ch]
         if cells.mother[i] >= 0 and size[i] >= target[i]:
             cells.broken[i] = True
-
-
-def branch_of(mother: np.ndarray, bonded: np.ndarray) -> np.ndarray:
-    """Branch index (0..k-1) of every cell: components of the intact bonds ``bonded[i]`` (i to its
-    mother). Branches are numbered in order of their lowest cell index."""
-    n = mother.shape[0]
-    root = np.arange(n)
-    for i in range(n):  # mothers precede daughters
-        if mother[i] >= 0 and bonded[i]:
-            root[i] = root[mother[i]]
-    _, branch = np.unique(root, return_inverse=True)
-    return branch.astype(np.int64)

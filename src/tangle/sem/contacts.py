@@ -139,9 +139,7 @@ def contacts(
         }
     )
     out["direct_area_um2"] = direct["face_um2"].sum().reindex(out.index, fill_value=0.0)
-    out["direct_brightness"] = (direct["bright"].mean() / wall_level).reindex(
-        out.index, fill_value=0.0
-    )
+    out["direct_brightness"] = (direct["bright"].mean() / wall_level).reindex(out.index, fill_value=0.0)
     return out.reset_index()
 
 

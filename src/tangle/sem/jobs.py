@@ -37,9 +37,7 @@ def open_input(settings: SemSettings, path: str | Path) -> Stack:
     return read_stack(path, settings.voxel_um or None, settings.dataset or None)
 
 
-def write_synthetic(
-    settings: SemSettings, seed: int, image_path, labels_path, cells_csv, bonds_csv
-) -> dict:
+def write_synthetic(settings: SemSettings, seed: int, image_path, labels_path, cells_csv, bonds_csv) -> dict:
     """Generate the default synthetic stack; write image and ground-truth labels (Zarr) and the
     ground-truth cell and bond tables. Returns a summary for provenance."""
     params = settings.synthetic()
@@ -67,9 +65,7 @@ def _calibration_params(settings: SemSettings, voxel_um) -> SyntheticParams:
 def calibrate_model(settings: SemSettings, seed: int, voxel_um) -> BondModel:
     """Fit the bond model on ``calibration_stacks`` synthetic stacks at the input's voxel size."""
     params = _calibration_params(settings, voxel_um)
-    stacks = [
-        generate(params, seed, i, SCENE_CALIBRATION) for i in range(settings.calibration_stacks)
-    ]
+    stacks = [generate(params, seed, i, SCENE_CALIBRATION) for i in range(settings.calibration_stacks)]
     return calibrate(stacks, settings.chain())
 
 
@@ -78,9 +74,7 @@ def branches_step(settings: SemSettings, seed: int, stack: Stack, model: BondMod
 
     Returns (cells, bonds, branches, coordination, selection) tables; meshes go to ``mesh_dir``.
     """
-    found = analyse(
-        stack.read(), stack.voxel_um, model, settings.chain(), settings.geometry(), seed
-    )
+    found = analyse(stack.read(), stack.voxel_um, model, settings.chain(), settings.geometry(), seed)
     write_meshes(found.geoms, mesh_dir)
     res = found.chain
     cells = res.shapes.assign(branch=res.branch)
@@ -90,9 +84,7 @@ def branches_step(settings: SemSettings, seed: int, stack: Stack, model: BondMod
     return cells, res.bonds, found.table, coordination, selection
 
 
-def quality_step(
-    settings: SemSettings, seed: int, replicate: int, model: BondModel
-) -> pd.DataFrame:
+def quality_step(settings: SemSettings, seed: int, replicate: int, model: BondModel) -> pd.DataFrame:
     """Quality of the chain on quality stack ``replicate`` (one row)."""
     params = _calibration_params(settings, (settings.synthetic_voxel_um,) * 3)
     stack = generate(params, seed, replicate, SCENE_QUALITY)
@@ -110,10 +102,7 @@ def accuracy_rows(settings: SemSettings, seed: int) -> list[dict]:
         t0 = time.perf_counter()
         try:
             model = calibrate(
-                [
-                    generate(params, seed, i, SCENE_CALIBRATION)
-                    for i in range(settings.calibration_stacks)
-                ],
+                [generate(params, seed, i, SCENE_CALIBRATION) for i in range(settings.calibration_stacks)],
                 settings.chain(),
             )
             stack = generate(params, seed, 0, SCENE_ACCURACY)
@@ -163,9 +152,7 @@ def paper_rows(coordination: pd.DataFrame, synthetic: bool) -> list[Reproduced]:
         ("fig2f_all_z1", s["share_z1"], None),
     ):
         rep = REPORTED_BY_KEY[key]
-        verdict = verdict_numbers(
-            float(rep.value), rep.uncertainty, float(value), unc, rel_tol=0.05
-        )
+        verdict = verdict_numbers(float(rep.value), rep.uncertainty, float(value), unc, rel_tol=0.05)
         rows.append(
             Reproduced(
                 key,

@@ -116,9 +116,7 @@ def adjusted_rand_index(a: np.ndarray, b: np.ndarray) -> float:
     return 1.0 if top == 0 else (sum_ij - expected) / top
 
 
-def partition_scores(
-    true_cells: pd.DataFrame, match: pd.DataFrame, pred_branch: np.ndarray
-) -> dict:
+def partition_scores(true_cells: pd.DataFrame, match: pd.DataFrame, pred_branch: np.ndarray) -> dict:
     """Branch partition over true cells that a predicted cell recovers (IoU > 0.5): ARI, and the
     share of true branches whose cells form exactly one predicted branch."""
     good = match[match.iou > 0.5]

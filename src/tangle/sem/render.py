@@ -73,9 +73,7 @@ def render(
     """
     origin_um = np.asarray(origin_um, dtype=np.float64)
     voxel_um = np.asarray(voxel_um, dtype=np.float64)
-    band = (
-        params.wall_um + max(params.fracture_gap_max_um, params.contact_gap_um) + 2 * voxel_um.max()
-    )
+    band = params.wall_um + max(params.fracture_gap_max_um, params.contact_gap_um) + 2 * voxel_um.max()
     lab1, d1, lab2, d2 = rasterise_nearest_two(
         cells.centre,
         cells.axis,

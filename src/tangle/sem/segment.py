@@ -91,17 +91,14 @@ def thresholds(smooth: np.ndarray, voxel_um, sample: int, rng: np.random.Generat
     deep = ndimage.distance_transform_edt(foreground, sampling=check_voxel(voxel_um)) > 1.0
     if not deep.any():
         raise ValueError(
-            "no foreground region thicker than 2 um: the stack holds no cells "
-            "(or voxel_um is wrong)"
+            "no foreground region thicker than 2 um: the stack holds no cells (or voxel_um is wrong)"
         )
     cytoplasm = float(np.median(smooth[deep]))
     wall = float(np.percentile(flat[flat > low], 99.0))
     return low, 0.5 * (cytoplasm + wall)
 
 
-def segment_cells(
-    image: np.ndarray, voxel_um, params: SegmentParams, seed: int = 0
-) -> Segmentation:
+def segment_cells(image: np.ndarray, voxel_um, params: SegmentParams, seed: int = 0) -> Segmentation:
     """Label every cell of ``image`` (z, y, x) with voxel size ``voxel_um`` (um).
 
     Raises ValueError when the stack holds no cell of at least ``min_cell_volume_um3``, when the

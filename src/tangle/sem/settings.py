@@ -62,9 +62,7 @@ class SemSettings:
     def synthetic_input(self) -> bool:
         return self.input == "synthetic"
 
-    def synthetic(
-        self, side_um: float | None = None, voxel_um: float | None = None
-    ) -> SyntheticParams:
+    def synthetic(self, side_um: float | None = None, voxel_um: float | None = None) -> SyntheticParams:
         """Synthetic block parameters (default block unless ``side_um``/``voxel_um`` given)."""
         v = self.synthetic_voxel_um if voxel_um is None else voxel_um
         return SyntheticParams(

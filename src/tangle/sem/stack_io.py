@@ -139,9 +139,7 @@ def read_stack(path: str | Path, voxel_um=None, dataset: str | None = None) -> S
 def _attr_voxel(attrs) -> np.ndarray | None:
     for key in ("voxel_um", "element_size_um"):
         if key in attrs:
-            return np.broadcast_to(
-                np.asarray(attrs[key], dtype=np.float64).reshape(-1), (3,)
-            ).copy()
+            return np.broadcast_to(np.asarray(attrs[key], dtype=np.float64).reshape(-1), (3,)).copy()
     return None
 
 

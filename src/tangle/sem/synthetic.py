@@ -16,7 +16,8 @@ import numpy as np
 import pandas as pd
 
 from tangle.rng import generator
-from tangle.sem.cluster import Cells, ClusterParams, branch_of, fracture, grow
+from tangle.sem.bonds import branches
+from tangle.sem.cluster import Cells, ClusterParams, fracture, grow
 from tangle.sem.render import RenderParams, draw_gaps, render
 
 
@@ -78,9 +79,7 @@ def grow_block(
     box = np.full(3, params.side_um + 2 * margin)
     volume = float(np.prod(box))
     mean_cell = 4.0 / 3.0 * np.pi * (0.5 * cp.mean_length_um) * (0.5 * cp.mean_diameter_um) ** 2
-    n_founders = max(
-        1, int(round(params.packing * volume / (mean_cell * params.cells_per_cluster)))
-    )
+    n_founders = max(1, int(round(params.packing * volume / (mean_cell * params.cells_per_cluster))))
     rng = generator(seed, scene, "grow", replicate)
     cells = grow(cp, rng, box, n_founders, params.packing * volume)
     fracture(cells, rng, params.branch_cells)
@@ -90,9 +89,7 @@ def grow_block(
     return cells, gaps
 
 
-def generate(
-    params: SyntheticParams, seed: int, replicate: int = 0, scene: str = "sem"
-) -> SyntheticStack:
+def generate(params: SyntheticParams, seed: int, replicate: int = 0, scene: str = "sem") -> SyntheticStack:
     """One synthetic stack, a function of (seed, scene, params, replicate)."""
     cells, gaps = grow_block(params, seed, replicate, scene)
     voxel = np.asarray(params.voxel_um, dtype=np.float64)
@@ -114,7 +111,8 @@ def generate(
     has_mother = cells.mother >= 0
     mother_visible = np.where(has_mother, visible[np.maximum(cells.mother, 0)], False)
     bond_visible = has_mother & visible & mother_visible & site_in
-    branch_all = branch_of(cells.mother, bond_visible & ~cells.broken)
+    intact = np.flatnonzero(bond_visible & ~cells.broken)
+    branch_all = branches(cells.n, pd.DataFrame({"mother": cells.mother[intact] + 1, "child": intact + 1}))
     idx = np.flatnonzero(visible)
     _, branch = np.unique(branch_all[idx], return_inverse=True)
     cell_table = pd.DataFrame(
@@ -148,9 +146,7 @@ def generate(
         }
     )
     packing = float(np.count_nonzero(labels)) / labels.size
-    return SyntheticStack(
-        image, labels, tuple(params.voxel_um), cell_table, bond_table, packing, cells
-    )
+    return SyntheticStack(image, labels, tuple(params.voxel_um), cell_table, bond_table, packing, cells)
 
 
 def toy_params(side_um: float = 32.0, voxel_um: float = 0.5, **kw) -> SyntheticParams:

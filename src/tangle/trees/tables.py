@@ -168,24 +168,14 @@ def _phase_claims(probs: pd.DataFrame) -> list[Reproduced]:
         f"{mono['geometries']} entangling geometries; {mono['raw_decreases']} decreases between "
         f"consecutive B, {mono['significant_decreases']} beyond 1.96 SE."))
     bs = sorted(probs["branchings"].unique())
-    b_first = bs[0]
-    best = sweet_spot(probs, b_first)
-    sub = probs[probs["branchings"] == b_first]
-    by_theta = sub.groupby("theta_deg")["probability"].mean()
-    theta_best = by_theta.idxmax()
-    narrow = by_theta[by_theta.index <= 90]
-    theta_narrow = narrow.idxmax() if len(narrow) else float("nan")
-    lam_best = sub.groupby("lambda")["probability"].mean().idxmax()
-    interior = sub["theta_deg"].min() < theta_best < sub["theta_deg"].max()
-    sparse = lam_best >= np.median(sub["lambda"].unique())
-    rows.append(_claim_row(
-        "fig3f_sweet_spot", bool(interior and sparse),
-        f"B={b_first}: best cell Lambda={best['lambda_']:g}, theta={best['theta_deg']:g} deg "
-        f"(P={best['probability']:.2f}); theta of highest mean P: {theta_best:g} deg over "
-        f"{by_theta.index.min():g}-{by_theta.index.max():g} deg, {theta_narrow:g} deg within "
-        f"15-90 deg; Lambda of highest mean P: {lam_best:g}",
-        "Holds when the theta of highest mean probability is interior to the theta range and "
-        "the best Lambda is in the sparser half."))
+    spots = [_sweet_spot_at(probs, b) for b in bs]
+    first_any = next((sp for sp in spots if sp["any"]), None)
+    note = ("Holds when some geometry entangles at the shortest growth time, the theta of highest "
+            "mean probability is interior to the theta range and the best Lambda is in the "
+            "sparser half.")
+    if first_any is not None and first_any["B"] != bs[0]:
+        note += f" First B with any entanglement: {first_any['text']}."
+    rows.append(_claim_row("fig3f_sweet_spot", spots[0]["holds"], spots[0]["text"], note))
     b_last = bs[-1]
     last = probs[(probs["branchings"] == b_last) & ~probs["dense"]]
     share = float((last["probability"] >= 0.8).mean()) if len(last) else 0.0
@@ -201,6 +191,27 @@ def _phase_claims(probs: pd.DataFrame) -> list[Reproduced]:
         + (f": (Lambda, theta) = {names}" if names else ""),
         "A geometry never entangles when no instance entangles at any B."))
     return rows
+
+
+def _sweet_spot_at(probs: pd.DataFrame, b: int) -> dict:
+    """Where the probability peaks at growth time ``b`` (by cell and by mean over theta, Lambda)."""
+    sub = probs[probs["branchings"] == b]
+    best = sweet_spot(probs, b)
+    by_theta = sub.groupby("theta_deg")["probability"].mean()
+    theta_best = by_theta.idxmax()
+    narrow = by_theta[by_theta.index <= 90]
+    theta_narrow = narrow.idxmax() if len(narrow) else float("nan")
+    lam_best = sub.groupby("lambda")["probability"].mean().idxmax()
+    anything = bool(sub["probability"].max() > 0)
+    interior = sub["theta_deg"].min() < theta_best < sub["theta_deg"].max()
+    sparse = lam_best >= np.median(sub["lambda"].unique())
+    text = (f"B={b}: best cell Lambda={best['lambda_']:g}, theta={best['theta_deg']:g} deg "
+            f"(P={best['probability']:.2f}); theta of highest mean P {theta_best:g} deg over "
+            f"{by_theta.index.min():g}-{by_theta.index.max():g} deg, {theta_narrow:g} deg within "
+            f"15-90 deg; Lambda of highest mean P {lam_best:g}")
+    if not anything:
+        text = f"B={b}: no instance entangles"
+    return dict(B=b, any=anything, holds=bool(anything and interior and sparse), text=text)
 
 
 def _s4_claims(traj: pd.DataFrame, closest_runs: pd.DataFrame, setup: TreesSetup,
