@@ -2,8 +2,8 @@
 
 Run as ``python benchmarks/bench_sem.py [--big N]``; prints tables and writes
 ``benchmarks/results/sem.md``. Stages on synthetic stacks of 256^3 (64 um at 0.25 um) and 512^3
-(64 um at 0.125 um); the blockwise segmentation on an N^3 stack (default 1024) tiled from a 256^3
-synthetic stack (mirrored tiles), read from and written to Zarr on disk.
+(64 um at 0.125 um); blockwise against whole-volume segmentation on an N^3 stack (default 512)
+tiled from the 256^3 synthetic stack (mirrored tiles), read from and written to Zarr on disk.
 """
 
 from __future__ import annotations
@@ -150,34 +150,44 @@ def bench_stages(lines, voxel_um: float, model):
     return stack
 
 
-def bench_big(lines, n: int, tile):
+def bench_big(lines, n: int, tile, core: int):
+    """Blockwise (Zarr in, Zarr out) against whole-volume segmentation of one tiled n^3 stack."""
     with tempfile.TemporaryDirectory() as tmp:
         src = create_zarr(Path(tmp) / "big.zarr", (n, n, n), np.uint8, (0.25,) * 3)
         t = tile.shape[0]
-        t0 = time.perf_counter()
         for i in range(0, n, t):
             for j in range(0, n, t):
                 for k in range(0, n, t):
                     flip = tile[:: (-1) ** (i // t), :: (-1) ** (j // t), :: (-1) ** (k // t)]
                     src[i : i + t, j : j + t, k : k + t] = flip
-        t_write = time.perf_counter() - t0
         stack = read_stack(Path(tmp) / "big.zarr")
         out = create_zarr(Path(tmp) / "labels.zarr", (n, n, n), np.int32, (0.25,) * 3)
-        with Peak() as p:
-            cells = segment_blockwise(stack, out, SegmentParams(), core_voxels=256)
+        with Peak() as blockwise:
+            cells = segment_blockwise(stack, out, SegmentParams(), core_voxels=core)
+        with Peak() as whole:
+            whole_cells = int(segment_cells(stack.read(), stack.voxel_um, SegmentParams()).labels.max())
+    n_blocks = int(np.ceil(n / core)) ** 3
     lines.append(
-        f"## Blockwise cell segmentation of a {n}^3 stack ({n**3 / 2**30:.2f} GiB uint8, "
-        "Zarr on disk, 256^3 cores, 14 um halo)\n"
+        f"## Cell segmentation of a {n}^3 stack ({n**3 / 2**20:.0f} MiB uint8, tiled from the "
+        f"256^3 stack): blockwise ({n_blocks} blocks of {core}^3 + 14 um halo, Zarr on disk) vs "
+        "whole volume in memory\n"
     )
-    lines.append("| step | seconds | peak extra memory (MB) |\n| --- | --- | --- |")
-    lines.append(f"| write tiled stack | {t_write:.1f} | – |")
-    lines.append(f"| blockwise segmentation ({cells} cells) | {p.seconds:.1f} | {p.extra_mb:.0f} |")
-    lines.append(f"\nthe int32 label volume alone would be {4 * n**3 / 2**20:.0f} MB in memory\n")
+    lines.append("| method | cells | seconds | peak extra memory (MB) |\n| --- | --- | --- | --- |")
+    lines.append(f"| blockwise | {cells} | {blockwise.seconds:.1f} | {blockwise.extra_mb:.0f} |")
+    lines.append(f"| whole volume | {whole_cells} | {whole.seconds:.1f} | {whole.extra_mb:.0f} |")
+    per_voxel = blockwise.seconds / n**3
+    lines.append(
+        f"\nblockwise peak memory is set by the block, not the stack; at the measured "
+        f"{per_voxel * 1e9:.0f} ns per voxel a 1024^3 stack takes about "
+        f"{per_voxel * 1024**3 / 60:.0f} min at the same peak memory (whole volume would need "
+        f"about {whole.extra_mb * (1024 / n) ** 3 / 1024:.0f} GB)\n"
+    )
 
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--big", type=int, default=1024, help="side of the blockwise stack (0 = skip)")
+    ap.add_argument("--big", type=int, default=512, help="side of the blockwise stack (0 = skip)")
+    ap.add_argument("--core", type=int, default=192, help="core side of the blockwise blocks")
     args = ap.parse_args()
     lines = [
         "# SEM pipeline benchmark\n",
@@ -189,7 +199,7 @@ def main():
     tile = bench_stages(lines, 0.25, model).image
     bench_stages(lines, 0.125, model)
     if args.big:
-        bench_big(lines, args.big, tile)
+        bench_big(lines, args.big, tile, args.core)
     text = "\n".join(lines)
     print(text)
     RESULTS.parent.mkdir(parents=True, exist_ok=True)

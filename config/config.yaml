@@ -134,3 +134,4 @@ confinement:
   rotation_deg: 2.0
   fit_fraction: 0.1
   caged_replicates: 50
+  rejection_volume_um3: 0.01

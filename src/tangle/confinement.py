@@ -4,7 +4,10 @@ A *target* branch is moved relative to its neighbours (bodies built from the SEM
 meshes, lengths in um). Drag: the target is translated along evenly spread directions and the
 first-contact distance recorded (Fig 2c). Agitation: hard-rejection Monte Carlo of the target with
 0, 1, 2 and all interacting neighbours; MSD, D_eff / D0 and the fraction of replicates that moved
-at least one cell length (Fig 2d, 2e; Fig S1 for a second target). Distances are reported in cell
+at least one cell length (Fig 2d, 2e; Fig S1 for a second target). A move is rejected when it
+would grow the overlap volume beyond its starting value by more than ``rejection_volume_um3``:
+segmented branches touch where bonds broke, and the engine's conservative yes/no test (false
+contacts up to about a voxel and a half apart) would reject every move of a touching branch. Distances are reported in cell
 lengths (``cell_length_um``, 12.8 um from the paper's D0 = (0.4 um / 12.8 um)^2).
 """
 
@@ -37,6 +40,7 @@ class ConfinementParams:
     rotation_deg: float = 2.0
     fit_fraction: float = 0.1
     caged_replicates: int = 50
+    rejection_volume_um3: float = 0.01
 
     def __post_init__(self):
         positive = ("cell_length_um", "body_spacing_um", "drag_step_cell_lengths",
@@ -47,6 +51,8 @@ class ConfinementParams:
         for name in ("drag_directions", "agitation_steps", "agitation_replicates", "caged_replicates"):
             if int(getattr(self, name)) != getattr(self, name) or getattr(self, name) < 1:
                 raise ValueError(f"{name} must be a positive integer, got {getattr(self, name)!r}")
+        if self.rejection_volume_um3 < 0:
+            raise ValueError(f"rejection_volume_um3 must be >= 0, got {self.rejection_volume_um3}")
         if self.contact_threshold_um3 < 0:
             raise ValueError(f"contact_threshold_um3 must be >= 0, got {self.contact_threshold_um3}")
         if not 0 <= self.rotation_deg <= 180:
@@ -73,6 +79,7 @@ class ConfinementParams:
             n_replicates=self.agitation_replicates if replicates is None else replicates,
             fit_fraction=self.fit_fraction,
             escape_distance=self.cell_length_um,
+            rejection_volume=self.rejection_volume_um3,
         )
 
 
@@ -151,7 +158,7 @@ def agitation_tables(bodies: dict[int, Body], selection: Selection, params: Conf
     agit = params.agitation_parameters(replicates)
     msd_rows, summary = [], []
     for name, ids in selection.scenes.items():
-        effects = {"translate", "rotate"} | ({"collide_reject"} if ids else set())
+        effects = {"translate", "rotate"} | ({"collide_reject_volume"} if ids else set())
         scene = Scene(f"agitate-{selection.target}-{name}",
                       (bodies[selection.target], *[bodies[b] for b in ids]), effects)
         res = agitate(scene, agit, seed)

@@ -62,14 +62,15 @@ def test_drag_beside_one_sphere_touches_only_towards_it(bodies):
 
 
 def test_free_branch_diffuses_with_step_squared_and_caged_one_does_not(bodies):
-    p = params()
+    p = params(fit_fraction=0.5)  # fit over 200 lags: free MSD 2 um^2, the cavity allows < 0.75
     sel = confinement.Selection(0, {"free": [], "one": [1]})
     msd, summary = confinement.agitation_tables(bodies, sel, p, seed=3)
     s = summary.set_index("scene")
     free = s.loc["free"]
     assert abs(free["d_eff_cell_lengths2_per_step"] - p.free_diffusion) < 4 * free["d_eff_sem"] + 0.02 * p.free_diffusion
     caged = s.loc["one"]
-    assert caged["d_eff_over_d0"] < 0.5
+    assert caged["d_eff_over_d0"] < 0.4  # MSD plateau 3 x (1 um)^2 / 6 = 0.5 vs free 2 at lag 200
+    assert caged["accepted_moves_mean"] > 0.2 * p.agitation_steps  # it rattles, it is not frozen
     assert caged["fraction_moved_one_cell_length"] == 0
     assert msd.loc[msd["scene"] == "one", "msd_cell_lengths2"].max() < 2 * 0.5**2 * 3
     assert set(msd["scene"]) == {"free", "one"}

@@ -206,3 +206,39 @@ def test_scene_effects_validation():
         drag(Scene("nodrag", (BALL, ROD), {"translate"}), DragParameters())
     with pytest.raises(ValueError, match="translation_length"):
         AgitationParameters(translation_length=-1.0)
+
+
+def test_volume_rejection_matches_python_reference_and_never_grows_the_overlap():
+    touching = Body.from_spheres([[0.0, 2.0, 0.0]], 1.0, H, name="touching")  # BALL-like contact
+    ball = Body.from_spheres([[0.0, 0.0, 0.0]], 1.0, H, name="ball")
+    scene = Scene("touch", (ball, touching), {"translate", "rotate", "collide_reject_volume"})
+    params = AgitationParameters(n_steps=120, translation_length=0.1, rotation_deg=5.0,
+                                 n_replicates=2, rejection_volume=0.01)
+    res = agitate(scene, params, seed=4)
+    yes_no = agitate(Scene("touch", (ball, touching), {"translate", "rotate", "collide_reject"}),
+                     params, seed=4)
+    assert yes_no.accepted.sum() < res.accepted.sum() / 2  # the conservative test sees contact as hits
+    assert scene.static_field._collision is None  # volume rejection builds no yes/no arrays
+    field = scene.static_field
+    start = overlap_volume(ball, field)
+    for r in range(2):
+        tr, ax = draw_moves(4, scene, params, r)
+        pose, com, traj = ball.pose, ball.centre_of_mass_world, [ball.centre_of_mass_world]
+        for s in range(params.n_steps):
+            trial = pose.rotated_about(com, ax[s], params.rotation_deg).translated(tr[s])
+            if overlap_volume(ball, field, trial) <= start + params.rejection_volume:
+                pose, com = trial, com + tr[s]
+            traj.append(com)
+        np.testing.assert_allclose(res.trajectories[r], np.array(traj), atol=1e-9)
+    closest = np.linalg.norm(res.trajectories - np.array([0.0, 2.0, 0.0]), axis=2).min()
+    # the true overlap of every accepted pose stays within the tolerance plus the estimator's
+    # error near tangential contact (the yes/no test would have kept the centres >= 2 apart)
+    assert sphere_lens_volume(1.0, 1.0, closest) < params.rejection_volume + 0.02
+    assert 0 < res.accepted.min() and res.accepted.max() < params.n_steps
+
+
+def test_collision_rules_exclude_each_other():
+    with pytest.raises(ValueError, match="exclude each other"):
+        Scene("x", (BALL, ROD), {"translate", "collide_reject", "collide_reject_volume"})
+    with pytest.raises(ValueError, match="rejection_volume"):
+        AgitationParameters(rejection_volume=-1.0)

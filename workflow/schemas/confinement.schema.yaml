@@ -66,3 +66,8 @@ properties:
     minimum: 1
     default: 50
     description: replicates for the most-confined branch among all its neighbours
+  rejection_volume_um3:
+    type: number
+    minimum: 0
+    default: 0.01
+    description: a move is rejected when it grows the overlap volume (um^3) beyond its start by more

@@ -70,9 +70,9 @@ def draw(
         if k == 0:
             ax.text2D(-0.05, 1.02, "b", transform=ax.transAxes, fontsize=12, fontweight="bold")
     ax = fig.add_subplot(gs[0, 2], projection="3d")
-    cmap = plt.get_cmap("tab20")
+    palette = [c for k, c in enumerate(plt.get_cmap("tab20").colors) if k not in (14, 15)]  # no greys
     all_b = coordination.branch.to_numpy()
-    colours = ["0.6" if b == roles.get("target") else cmap(i % 20) for i, b in enumerate(all_b)]
+    colours = ["0.6" if b == roles.get("target") else palette[i % len(palette)] for i, b in enumerate(all_b)]
     render_branches(
         ax,
         [_mesh(meshes, b) for b in all_b],

@@ -1,5 +1,7 @@
 """Agitation Monte Carlo: random translations and rotations about the centre of mass of the moving
-body, rejected when they collide (if the scene declares ``collide_reject``), over replicates.
+body, rejected when they collide (if the scene declares ``collide_reject``: the conservative
+yes/no test) or when they grow the overlap volume by more than ``rejection_volume`` (if it declares
+``collide_reject_volume``), over replicates.
 
 Each move: rotation by ``rotation_deg`` about an axis drawn as in the Methods (uniform cube,
 normalised) through the current centre of mass, then a translation of ``translation_length``
@@ -24,7 +26,9 @@ from tangle.rng import generator
 
 @dataclass(frozen=True)
 class AgitationParameters:
-    """Moves per replicate, move sizes (length unit, degrees), replicates and the D_eff fit."""
+    """Moves per replicate, move sizes (length unit, degrees), replicates and the D_eff fit;
+    ``rejection_volume`` (length unit^3) is the overlap growth that ``collide_reject_volume``
+    tolerates before it rejects a move."""
 
     n_steps: int = 3000
     translation_length: float = 0.4
@@ -32,6 +36,7 @@ class AgitationParameters:
     n_replicates: int = 100
     fit_fraction: float = 0.1
     escape_distance: float = 12.8
+    rejection_volume: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("n_steps", "n_replicates"):
@@ -47,6 +52,8 @@ class AgitationParameters:
             raise ValueError(f"fit_fraction must be in (0, 1], got {self.fit_fraction!r}")
         if not (np.isfinite(self.escape_distance) and self.escape_distance > 0):
             raise ValueError(f"escape_distance must be > 0, got {self.escape_distance!r}")
+        if not (np.isfinite(self.rejection_volume) and self.rejection_volume >= 0):
+            raise ValueError(f"rejection_volume must be >= 0, got {self.rejection_volume!r}")
 
     @property
     def tau_fit(self) -> int:
@@ -99,12 +106,18 @@ def agitate(scene: Scene, params: AgitationParameters, seed: int,
     ax = np.ascontiguousarray(np.array([d[1] for d in draws]).reshape(len(reps), -1, 3))
     body = scene.moving_body
     angle = np.deg2rad(params.rotation_deg) if "rotate" in scene.effects else 0.0
-    use_collision = "collide_reject" in scene.effects
-    trajs, accepted = _km.agitate_many(
-        np.array(body.pose.quaternion), np.array(body.pose.translation),
-        np.ascontiguousarray(body.centre_of_mass), tr, ax, float(angle), use_collision,
-        scene.collision_arguments(),
-    )
+    q0, t0 = np.array(body.pose.quaternion), np.array(body.pose.translation)
+    com = np.ascontiguousarray(body.centre_of_mass)
+    if "collide_reject_volume" in scene.effects:
+        trajs, accepted = _km.agitate_many_volume(
+            q0, t0, com, tr, ax, float(angle), float(params.rejection_volume),
+            scene.overlap_arguments(), scene.overlap_arguments(coarse=True), True,
+        )
+    else:
+        trajs, accepted = _km.agitate_many(
+            q0, t0, com, tr, ax, float(angle), "collide_reject" in scene.effects,
+            scene.collision_arguments(),
+        )
     return summarise(trajs, accepted, params)
 
 

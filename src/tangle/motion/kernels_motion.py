@@ -61,6 +61,46 @@ def agitate_many(q0, t0, com_body, translations, axes, angle_rad, use_collision,
 
 
 @njit(cache=True)
+def agitate_one_volume(q0, t0, com_body, translations, axes, angle_rad, tolerance,
+                       ov_fine, ov_coarse, extrapolate):
+    """One agitation run that rejects a move when the overlap volume would exceed the starting
+    overlap by more than ``tolerance`` (length^3); returns (COM trajectory, accepted-move count)."""
+    n = translations.shape[0]
+    traj = np.empty((n + 1, 3))
+    q = q0.copy()
+    t = t0.copy()
+    c = _com(q, t, com_body)
+    traj[0] = c
+    limit = _volume(quat_to_matrix(q), t, ov_fine, ov_coarse, extrapolate) + tolerance
+    accepted = 0
+    for s in range(n):
+        dq = quat_from_axis_angle(axes[s], angle_rad)
+        q_new, t_new = rotate_about(q, t, c, dq)
+        t_new = t_new + translations[s]
+        if _volume(quat_to_matrix(q_new), t_new, ov_fine, ov_coarse, extrapolate) <= limit:
+            q = q_new
+            t = t_new
+            c = c + translations[s]
+            accepted += 1
+        traj[s + 1] = c
+    return traj, accepted
+
+
+@njit(cache=True)
+def agitate_many_volume(q0, t0, com_body, translations, axes, angle_rad, tolerance,
+                        ov_fine, ov_coarse, extrapolate):
+    """Replicates of :func:`agitate_one_volume` over the first axis of ``translations``."""
+    nrep = translations.shape[0]
+    trajs = np.empty((nrep, translations.shape[1] + 1, 3))
+    accepted = np.zeros(nrep, dtype=np.int64)
+    for r in range(nrep):
+        trajs[r], accepted[r] = agitate_one_volume(q0, t0, com_body, translations[r], axes[r],
+                                                   angle_rad, tolerance, ov_fine, ov_coarse,
+                                                   extrapolate)
+    return trajs, accepted
+
+
+@njit(cache=True)
 def drag_overlaps(rot, t0, directions, distances, ov):
     """Overlap volume at t0 + distance * direction for every direction and distance."""
     nd = directions.shape[0]

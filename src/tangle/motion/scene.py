@@ -1,11 +1,15 @@
 """Scenes: bodies plus the effects a simulation uses; the engine builds only what they need.
 
 Effects: ``translate`` and ``rotate`` (random moves), ``collide_reject`` (hard rejection with the
-yes/no test), ``collide_anneal`` (annealed acceptance on overlap volume), ``push`` (push along the
+yes/no test), ``collide_reject_volume`` (hard rejection when the overlap volume would grow beyond
+its starting value by more than a tolerance: the rule for bodies that touch where they start, such
+as segmented branches whose surfaces meet at broken bonds, which the conservative yes/no test
+would call colliding in every pose), ``collide_anneal`` (annealed acceptance on overlap volume),
+``push`` (push along the
 line of centres until contact, needs the yes/no test) and ``drag`` (overlap volume along
 directions). The static field of the non-moving bodies is built only if an effect needs one; its
 collision arrays only for ``collide_reject`` / ``push``, its overlap arrays only for
-``collide_anneal`` / ``drag``.
+``collide_reject_volume`` / ``collide_anneal`` / ``drag``.
 """
 
 from __future__ import annotations
@@ -18,9 +22,11 @@ from tangle.geometry.bodies import Body
 from tangle.geometry.field import StaticField
 from tangle.geometry.queries import collision_arguments, overlap_arguments
 
-EFFECTS = frozenset({"translate", "rotate", "collide_reject", "collide_anneal", "push", "drag"})
+EFFECTS = frozenset({"translate", "rotate", "collide_reject", "collide_reject_volume",
+                     "collide_anneal", "push", "drag"})
 _NEEDS_COLLISION = frozenset({"collide_reject", "push"})
-_NEEDS_VOLUME = frozenset({"collide_anneal", "drag"})
+_NEEDS_VOLUME = frozenset({"collide_reject_volume", "collide_anneal", "drag"})
+_EXCLUSIVE = ("collide_reject", "collide_reject_volume", "collide_anneal")
 
 
 @dataclass(frozen=True, eq=False)  # holds arrays: identity comparison
@@ -45,8 +51,9 @@ class Scene:
         if unknown:
             raise ValueError(
                 f"unknown effects {sorted(unknown)}; allowed effects are {sorted(EFFECTS)}")
-        if {"collide_reject", "collide_anneal"} <= effects:
-            raise ValueError("effects collide_reject and collide_anneal exclude each other")
+        clash = [e for e in _EXCLUSIVE if e in effects]
+        if len(clash) > 1:
+            raise ValueError(f"effects {clash} exclude each other: a scene has one collision rule")
         if int(self.moving) != self.moving or not 0 <= self.moving < len(bodies):
             raise ValueError(
                 f"moving must index bodies (0..{len(bodies) - 1}), got {self.moving!r}")

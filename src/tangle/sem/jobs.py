@@ -136,31 +136,28 @@ def accuracy_rows(settings: SemSettings, seed: int) -> list[dict]:
 
 
 def paper_rows(coordination: pd.DataFrame, synthetic: bool) -> list[Reproduced]:
-    """Rows for Figure 2f: branch count, mean z (sd), shares with z >= 1 and z >= 2."""
+    """Rows for Figure 2f: branch count, mean z, shares with z >= 1 and z >= 2.
+
+    The mean's uncertainty is its standard error; the verdict compares the two means by their
+    standard errors (the paper's +- is the sd over its 38 branches, so its standard error is
+    sd / sqrt(38)).
+    """
     s = coordination_summary(coordination.z.to_numpy())
     source = "synthetic" if synthetic else "user data"
-    note = (
-        "synthetic stack: its branches are generated, so agreement is not expected"
-        if synthetic
-        else "user stack"
-    )
+    note = "synthetic stack: its branches are generated" if synthetic else "user stack"
+    se = float(s["sd_z"] / np.sqrt(s["branches"])) if s["branches"] > 1 else None
+    paper_n = float(REPORTED_BY_KEY["fig2f_n_branches"].value)
     rows = []
-    for key, value, unc in (
-        ("fig2f_n_branches", s["branches"], None),
-        ("fig2f_mean_z", s["mean_z"], s["sd_z"]),
-        ("fig2f_share_z2", s["share_z2"], None),
-        ("fig2f_all_z1", s["share_z1"], None),
+    for key, value, unc, extra in (
+        ("fig2f_n_branches", s["branches"], None, "branches with at least sem.min_branch_cells cells"),
+        ("fig2f_mean_z", s["mean_z"], se, f"uncertainty = standard error; sd {s['sd_z']:.2f}"),
+        ("fig2f_share_z2", s["share_z2"], None, ""),
+        ("fig2f_all_z1", s["share_z1"], None, ""),
     ):
         rep = REPORTED_BY_KEY[key]
-        verdict = verdict_numbers(float(rep.value), rep.uncertainty, float(value), unc, rel_tol=0.05)
+        paper_unc = rep.uncertainty / paper_n**0.5 if key == "fig2f_mean_z" else rep.uncertainty
+        verdict = verdict_numbers(float(rep.value), paper_unc, float(value), unc, rel_tol=0.05)
         rows.append(
-            Reproduced(
-                key,
-                float(value),
-                unc,
-                verdict,
-                source,
-                note + ("; uncertainty = sd over branches" if unc else ""),
-            )
+            Reproduced(key, float(value), unc, verdict, source, "; ".join(filter(None, (note, extra))))
         )
     return rows
