@@ -166,19 +166,21 @@ def _jiggle_reference(scene, params, seed, rep):
     pose = push(body.pose)
     v = overlap_volume(body, field, pose, extrapolate=False)
     dist = [np.linalg.norm(body.with_pose(pose).centre_of_mass_world - target)]
-    m = 0
+    m = uphill = uphill_accepted = 0
     for _ in range(params.n_cycles):
         for _ in range(params.kicks_per_cycle):
             c = body.with_pose(pose).centre_of_mass_world
             trial = pose.rotated_about(c, ax[m], params.rotation_deg).translated(tr[m])
             vn = overlap_volume(body, field, trial, extrapolate=False)
+            uphill += vn > v
             if vn - v <= 0 or u[m] < np.exp(-(vn - v) / params.temperature):
+                uphill_accepted += vn > v
                 pose, v = trial, vn
             m += 1
         pose = push(pose)
         v = overlap_volume(body, field, pose, extrapolate=False)
         dist.append(np.linalg.norm(body.with_pose(pose).centre_of_mass_world - target))
-    return np.array(dist)
+    return np.array(dist), uphill, uphill_accepted
 
 
 def test_push_and_jiggle_matches_reference_and_gets_closer():
@@ -188,8 +190,10 @@ def test_push_and_jiggle_matches_reference_and_gets_closer():
     params = JiggleParameters(n_cycles=4, kicks_per_cycle=10, translation_length=0.3,
                               rotation_deg=5.0, temperature=0.05, push_step=0.1)
     res = push_and_jiggle(scene, params, seed=2)
-    ref = _jiggle_reference(scene, params, 2, 0)
+    ref, uphill, uphill_accepted = _jiggle_reference(scene, params, 2, 0)
     assert np.allclose(res.distances, ref, atol=1e-9)
+    assert (res.uphill_proposed, res.uphill_accepted) == (uphill, uphill_accepted)
+    assert res.uphill_proposed > 0
     start = np.linalg.norm(b.centre_of_mass_world - a.centre_of_mass_world)
     assert res.distances[0] < start - 1.0  # the first push closed most of the gap
     assert res.distances.shape == (5,)

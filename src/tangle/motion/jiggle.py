@@ -52,11 +52,14 @@ class JiggleParameters:
 @dataclass(frozen=True, eq=False)  # holds arrays: identity comparison
 class JiggleResult:
     """Centre distance after the first push and after each cycle, overlap volume at the same
-    moments, and the number of accepted kicks."""
+    moments, the number of accepted kicks, and of kicks that would grow the overlap ("uphill"),
+    proposed and accepted."""
 
     distances: np.ndarray
     overlaps: np.ndarray
     accepted: int
+    uphill_proposed: int
+    uphill_accepted: int
 
 
 def push_and_jiggle(scene: Scene, params: JiggleParameters, seed: int,
@@ -77,7 +80,7 @@ def push_and_jiggle(scene: Scene, params: JiggleParameters, seed: int,
     u = rng.random(n)
     body = scene.moving_body
     target = scene.static_bodies[0].centre_of_mass_world
-    dist, accepted, vol = _km.push_and_jiggle(
+    dist, accepted, vol, uphill, uphill_accepted = _km.push_and_jiggle(
         np.array(body.pose.quaternion), np.array(body.pose.translation),
         np.ascontiguousarray(body.centre_of_mass), np.ascontiguousarray(target),
         float(params.push_step), int(params.max_push_steps), int(params.n_cycles),
@@ -85,4 +88,4 @@ def push_and_jiggle(scene: Scene, params: JiggleParameters, seed: int,
         float(params.temperature), scene.collision_arguments(), scene.overlap_arguments(),
         scene.overlap_arguments(coarse=params.extrapolate), bool(params.extrapolate),
     )
-    return JiggleResult(dist, vol, int(accepted))
+    return JiggleResult(dist, vol, int(accepted), int(uphill), int(uphill_accepted))

@@ -20,6 +20,13 @@ def _com(q, t, com_body):
 
 
 @njit(cache=True)
+def _propose(q, t, c, axis, angle_rad, translation):
+    """A random move: rotation by ``angle_rad`` about ``axis`` through ``c``, then ``translation``."""
+    q_new, t_new = rotate_about(q, t, c, quat_from_axis_angle(axis, angle_rad))
+    return q_new, t_new + translation
+
+
+@njit(cache=True)
 def agitate_one(q0, t0, com_body, translations, axes, angle_rad, use_collision, coll):
     """One agitation run; returns (COM trajectory (n+1, 3), accepted-move count)."""
     n = translations.shape[0]
@@ -30,9 +37,7 @@ def agitate_one(q0, t0, com_body, translations, axes, angle_rad, use_collision, 
     traj[0] = c
     accepted = 0
     for s in range(n):
-        dq = quat_from_axis_angle(axes[s], angle_rad)
-        q_new, t_new = rotate_about(q, t, c, dq)
-        t_new = t_new + translations[s]
+        q_new, t_new = _propose(q, t, c, axes[s], angle_rad, translations[s])
         ok = True
         if use_collision:
             ok = not collides(quat_to_matrix(q_new), t_new, *coll)
@@ -74,9 +79,7 @@ def agitate_one_volume(q0, t0, com_body, translations, axes, angle_rad, toleranc
     limit = _volume(quat_to_matrix(q), t, ov_fine, ov_coarse, extrapolate) + tolerance
     accepted = 0
     for s in range(n):
-        dq = quat_from_axis_angle(axes[s], angle_rad)
-        q_new, t_new = rotate_about(q, t, c, dq)
-        t_new = t_new + translations[s]
+        q_new, t_new = _propose(q, t, c, axes[s], angle_rad, translations[s])
         if _volume(quat_to_matrix(q_new), t_new, ov_fine, ov_coarse, extrapolate) <= limit:
             q = q_new
             t = t_new
@@ -146,7 +149,8 @@ def push_and_jiggle(q0, t0, com_body, target, push_step, max_push_steps, n_cycle
                     translations, axes, angle_rad, uniforms, temperature,
                     coll, ov_fine, ov_coarse, extrapolate):
     """Push, then ``n_cycles`` x (``kicks`` annealed kicks, push); returns (distance after the
-    initial push and after every cycle (n_cycles + 1,), accepted kicks, overlap after every cycle).
+    initial push and after every cycle (n_cycles + 1,), accepted kicks, overlap after every cycle,
+    kicks that would grow the overlap, and how many of those were accepted).
     """
     q = q0.copy()
     t = _push(q, t0, com_body, target, push_step, max_push_steps, coll)
@@ -157,16 +161,20 @@ def push_and_jiggle(q0, t0, com_body, target, push_step, max_push_steps, n_cycle
     v = _volume(quat_to_matrix(q), t, ov_fine, ov_coarse, extrapolate)
     vol[0] = v
     accepted = 0
+    uphill = 0
+    uphill_accepted = 0
     m = 0
     for cyc in range(n_cycles):
         for _ in range(kicks):
             c = _com(q, t, com_body)
-            dq = quat_from_axis_angle(axes[m], angle_rad)
-            q_new, t_new = rotate_about(q, t, c, dq)
-            t_new = t_new + translations[m]
+            q_new, t_new = _propose(q, t, c, axes[m], angle_rad, translations[m])
             v_new = _volume(quat_to_matrix(q_new), t_new, ov_fine, ov_coarse, extrapolate)
             dv = v_new - v
+            if dv > 0.0:
+                uphill += 1
             if dv <= 0.0 or uniforms[m] < np.exp(-dv / temperature):
+                if dv > 0.0:
+                    uphill_accepted += 1
                 q = q_new
                 t = t_new
                 v = v_new
@@ -177,4 +185,4 @@ def push_and_jiggle(q0, t0, com_body, target, push_step, max_push_steps, n_cycle
         c = _com(q, t, com_body)
         dist[cyc + 1] = np.sqrt(np.sum((c - target) ** 2))
         vol[cyc + 1] = v
-    return dist, accepted, vol
+    return dist, accepted, vol, uphill, uphill_accepted

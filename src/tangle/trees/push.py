@@ -95,14 +95,16 @@ def placed(body: Body, quaternion, centre_world) -> Body:
     return body.with_pose(Pose(quaternion, t))
 
 
-def _trajectory_rows(kind, rule, kicks, replicate, dist, vol, accepted):
+def _trajectory_rows(kind, rule, kicks, replicate, res):
+    """One row per cycle of a :class:`JiggleResult`; the kick counts are per run."""
     return [dict(kind=kind, rule=rule, kicks_per_cycle=kicks, replicate=replicate, cycle=c,
-                 distance_units=float(dist[c]), overlap_units3=float(vol[c]),
-                 accepted_kicks=accepted) for c in range(len(dist))]
+                 distance_units=float(res.distances[c]), overlap_units3=float(res.overlaps[c]),
+                 accepted_kicks=res.accepted, uphill_kicks=res.uphill_proposed,
+                 uphill_accepted=res.uphill_accepted) for c in range(len(res.distances))]
 
 
 COLUMNS = ["kind", "rule", "kicks_per_cycle", "replicate", "cycle", "distance_units",
-           "overlap_units3", "accepted_kicks"]
+           "overlap_units3", "accepted_kicks", "uphill_kicks", "uphill_accepted"]
 
 
 def apart_trajectories(growth: GrowthParams, push: PushParams, seed: int, start: int, stop: int,
@@ -117,7 +119,7 @@ def apart_trajectories(growth: GrowthParams, push: PushParams, seed: int, start:
         centre = static.centre_of_mass_world + push.start_separation_units * random_unit_vector(rng)
         moving = placed(tree_body(b, push.voxel_units), uniform_rotation(rng), centre)
         res = run_pair(static, moving, push, cycles, kicks, seed, f"{SCENE_PUSH}_{kicks}", r)
-        rows += _trajectory_rows("A", "none", kicks, r, res.distances, res.overlaps, res.accepted)
+        rows += _trajectory_rows("A", "none", kicks, r, res)
     return pd.DataFrame(rows, columns=COLUMNS)
 
 
@@ -140,7 +142,7 @@ def control_trajectories(growth: GrowthParams, push: PushParams, seed: int, star
                        f"{SCENE_CONTROL}_{growth.rule}_{kicks}", r)
         rows.append(dict(kind="grown", rule=growth.rule, kicks_per_cycle=kicks, replicate=r,
                          cycle=-1, distance_units=grown, overlap_units3=np.nan,
-                         accepted_kicks=res.accepted))
-        rows += _trajectory_rows("control", growth.rule, kicks, r, res.distances, res.overlaps,
-                                 res.accepted)
+                         accepted_kicks=res.accepted, uphill_kicks=res.uphill_proposed,
+                         uphill_accepted=res.uphill_accepted))
+        rows += _trajectory_rows("control", growth.rule, kicks, r, res)
     return pd.DataFrame(rows, columns=COLUMNS)

@@ -57,7 +57,8 @@ def distance_tables(nearby: pd.DataFrame, push: pd.DataFrame, control: pd.DataFr
         rows.append(dict(kind=kind, rule=rule, L0_units=l0, **s, mean_over_L0=s["mean"] / l0))
     summary = pd.DataFrame(rows)
     s4 = push[push["cycle"] >= 0][["kicks_per_cycle", "replicate", "cycle", "distance_units",
-                                   "overlap_units3", "accepted_kicks"]].reset_index(drop=True)
+                                   "overlap_units3", "accepted_kicks", "uphill_kicks",
+                                   "uphill_accepted"]].reset_index(drop=True)
     s4_closest = runs[["kicks_per_cycle", "replicate", "distance_units"]].reset_index(drop=True)
     return dict(distances=main, summary=summary, distances_s3=allkinds, trajectories=s4,
                 closest=s4_closest)
@@ -151,7 +152,23 @@ def paper_rows(dist: dict[str, pd.DataFrame], phase: dict[str, pd.DataFrame],
                                f"grown {gr.mean():.4g} vs pushed {a.mean():.4g} units; "
                                f"Welch t = {t:.3g}, p = {p:.2g}."))
     rows += _s4_claims(dist["trajectories"], dist["closest"], setup, l0)
+    rows.append(_uphill_row(dist["trajectories"], setup))
     return rows
+
+
+def _uphill_row(traj: pd.DataFrame, setup: TreesSetup) -> Reproduced:
+    """Share of overlap-increasing kicks rejected by the annealed acceptance (Methods: 64%)."""
+    runs = traj[traj["kicks_per_cycle"] == setup.kicks_per_cycle[0]].drop_duplicates("replicate")
+    proposed, accepted = int(runs["uphill_kicks"].sum()), int(runs["uphill_accepted"].sum())
+    if proposed == 0:
+        return Reproduced("fig3_anneal_reject", "no uphill kick proposed", None, "differs",
+                          "simulated", f"{len(runs)} agitated runs")
+    share = 1.0 - accepted / proposed
+    half = 1.96 * math.sqrt(share * (1.0 - share) / proposed)
+    return _value_row("fig3_anneal_reject", share,
+                      f"{proposed - accepted} of {proposed} uphill kicks rejected over {len(runs)} "
+                      f"agitated runs (T = {setup.push.temperature_units3} units^3); ± 95% "
+                      "binomial half-width.", rel_tol=0.15, uncertainty=half)
 
 
 def _grown_replicates(d: pd.DataFrame) -> np.ndarray:
