@@ -67,7 +67,8 @@ def test_free_branch_diffuses_with_step_squared_and_caged_one_does_not(bodies):
     msd, summary = confinement.agitation_tables(bodies, sel, p, seed=3)
     s = summary.set_index("scene")
     free = s.loc["free"]
-    assert abs(free["d_eff_cell_lengths2_per_step"] - p.free_diffusion) < 4 * free["d_eff_sem"] + 0.02 * p.free_diffusion
+    error = abs(free["d_eff_cell_lengths2_per_step"] - p.free_diffusion)
+    assert error < 4 * free["d_eff_sem"] + 0.02 * p.free_diffusion
     caged = s.loc["one"]
     assert caged["d_eff_over_d0"] < 0.4  # MSD plateau 3 x (1 um)^2 / 6 = 0.5 vs free 2 at lag 200
     assert caged["accepted_moves_mean"] > 0.2 * p.agitation_steps  # it rattles, it is not frozen
@@ -117,7 +118,8 @@ def test_paper_rows_use_known_keys_and_check_free_diffusion():
                              "first_contact_cell_lengths": [0.2, 0.2, np.nan, 0.3, 0.1, 0.13, 0.13, 0.2]})
     rows = {r.key: r for r in confinement.paper_rows(contacts, summary, s1, caged, p, synthetic=True)}
     assert set(rows) <= set(REPORTED_BY_KEY)
-    assert rows["fig2e_D0"].verdict == "agrees" and rows["fig2e_D0"].value == pytest.approx(9.766e-4, rel=1e-3)
+    assert rows["fig2e_D0"].verdict == "agrees"
+    assert rows["fig2e_D0"].value == pytest.approx(9.766e-4, rel=1e-3)
     assert rows["fig2e_caged"].verdict == "agrees"
     assert rows["fig2_sixteen_neighbours"].verdict == "agrees"
     assert rows["fig2c_three_no_contact"].value == 0 and rows["fig2c_two_no_contact"].value == 250

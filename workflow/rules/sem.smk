@@ -1,5 +1,4 @@
 # workflow/rules/sem.smk: SEM stacks -> cells -> bonds -> branches -> coordination (Figure 2b, 2f)
-FIGURES.append("fig2")
 PAPER_ROWS.append("results/paper_rows/sem.csv")
 ACCURACY_TABLES.append("results/accuracy/sem.csv")
 
@@ -157,23 +156,3 @@ rule sem_paper_rows:
     script:
         "../scripts/sem_paper_rows.py"
 
-
-rule fig2:
-    input:
-        coordination=rules.sem_branches.output.coordination,
-        selection=rules.sem_branches.output.selection,
-        meshes=rules.sem_branches.output.meshes,
-        quality=rules.sem_quality.output.table,
-    output:
-        report(figure_outputs("fig2"), caption="../report/fig2.rst", category="Figure 2"),
-    log:
-        log_path("fig2"),
-    benchmark:
-        benchmark_path("fig2")
-    localrule: True
-    params:
-        synthetic=SEM_SYNTHETIC,
-    message:
-        "Drawing Figure 2 (panels b and f)"
-    script:
-        "../scripts/sem_fig2.py"

@@ -1,6 +1,7 @@
-"""Figure 2 (panels b and f): entangled branches of an SEM stack and their coordination numbers.
+"""Figure 2 (panels b-f): entangled branches of an SEM stack, their drag and agitation, and their
+coordination numbers.
 
-Reads tables only (written by the ``sem_*`` rules):
+Reads tables only (written by the ``sem_*`` and ``confinement_*`` rules):
 - ``coordination``: one row per branch (``branch``, ``cells``, ``z``);
 - ``selection``: the branches of panel b (``branch``, ``role`` in target/partner/third, ``mesh``);
 - ``meshes``: the folder of branch surface meshes (PLY, um);
@@ -18,6 +19,7 @@ import trimesh
 from matplotlib.gridspec import GridSpec
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
+from tangle.figures.confinement import diffusion_bars, drag_cdf, msd_curves
 from tangle.figures.style import panel_label, suptitle
 
 ROLE_COLOURS = {"target": "0.6", "partner": "tab:blue", "third": "tab:orange"}
@@ -55,11 +57,16 @@ def draw(
     selection: pd.DataFrame,
     meshes: Path,
     quality: pd.DataFrame,
+    confinement: dict[str, pd.DataFrame],
     synthetic: bool,
 ) -> plt.Figure:
-    """Panels b(i-iii) and f, plus the chain's measured quality on synthetic ground truth."""
-    fig = plt.figure(figsize=(13, 8.5))
-    gs = GridSpec(2, 3, figure=fig, height_ratios=[1.15, 1.0], hspace=0.3, wspace=0.25)
+    """Panels b(i-iii), c, d, e and f, plus the chain's measured quality on synthetic ground truth.
+
+    ``confinement`` holds the drag and agitation tables: ``contacts`` and ``example`` (panel c),
+    ``msd`` (panel d) and ``diffusion`` (panel e), see :mod:`tangle.figures.confinement`.
+    """
+    fig = plt.figure(figsize=(13, 13))
+    gs = GridSpec(3, 3, figure=fig, height_ratios=[1.15, 1.0, 1.0], hspace=0.35, wspace=0.28)
     roles = dict(zip(selection.role, selection.branch, strict=True))
     sel = [roles[r] for r in ("target", "partner", "third") if r in roles]
     views = [(sel[:2], "(i) two entangled branches"), (sel[:3], "(ii) a third branch joins")]
@@ -80,7 +87,20 @@ def draw(
         f"(iii) all {len(all_b)} branches (colour = branch)",
     )
 
-    ax = fig.add_subplot(gs[1, 0:2])
+    ax = fig.add_subplot(gs[1, 0])
+    drag_cdf(ax, confinement["contacts"], confinement["example"])
+    ax.set_title("drag the grey branch away from its neighbours")
+    panel_label(ax, "c")
+    ax = fig.add_subplot(gs[1, 1])
+    msd_curves(ax, confinement["msd"])
+    ax.set_title("agitation of the grey branch")
+    panel_label(ax, "d")
+    sub = gs[1, 2].subgridspec(2, 1, hspace=0.6)
+    top, bottom = fig.add_subplot(sub[0]), fig.add_subplot(sub[1])
+    diffusion_bars(top, bottom, confinement["diffusion"])
+    panel_label(top, "e")
+
+    ax = fig.add_subplot(gs[2, 0:2])
     z = coordination.z.to_numpy()
     bins = np.arange(-0.5, max(int(z.max()), 10) + 1.5)
     ax.hist(z, bins=bins, color="tab:blue", edgecolor="white", label=f"tangle, {len(z)} branches")
@@ -104,7 +124,7 @@ def draw(
     ax.legend(loc="upper right")
     panel_label(ax, "f")
 
-    ax = fig.add_subplot(gs[1, 2])
+    ax = fig.add_subplot(gs[2, 2])
     ax.axis("off")
     q = quality
     lines = [f"chain vs ground truth, {len(q)} synthetic stacks", "(mean, min-max)", ""]
@@ -123,7 +143,7 @@ def draw(
     ax.text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=8, transform=ax.transAxes)
     suptitle(
         fig,
-        "Figure 2b, f: entangled branches of an SEM stack and their coordination numbers",
+        "Figure 2: entangled branches of an SEM stack resist drag and agitation",
         synthetic=synthetic,
     )
     return fig

@@ -53,19 +53,23 @@ class BranchGeometry:
 
 def surface(mask: np.ndarray, voxel_um, remesh_um: float, origin_um=(0.0, 0.0, 0.0)) -> trimesh.Trimesh:
     """Watertight marching-cubes surface of a boolean mask (voxel 0 centred at ``origin_um``),
-    sampled every ``remesh_um / voxel`` voxels (at least 1)."""
+    sampled every ``remesh_um / voxel`` voxels (at least 1), or every voxel where the coarser
+    sampling leaves the surface open."""
     voxel = check_voxel(voxel_um)
     if not mask.any():
         raise ValueError("mask is empty: no surface")
-    step = max(1, int(round(remesh_um / float(voxel.min()))))
-    padded = np.pad(mask.astype(np.float32), step + 1)
-    v, f, _, _ = marching_cubes(
-        padded, level=0.5, spacing=tuple(voxel), step_size=step, allow_degenerate=False
-    )
-    v = v - (step + 1) * voxel + np.asarray(origin_um, dtype=np.float64)
-    mesh = trimesh.Trimesh(v, f, process=True)
-    mesh.fix_normals()
-    return mesh
+    coarse = max(1, int(round(remesh_um / float(voxel.min()))))
+    for step in dict.fromkeys((coarse, 1)):  # a coarse step can leave holes: fall back to 1
+        padded = np.pad(mask.astype(np.float32), step + 1)
+        v, f, _, _ = marching_cubes(
+            padded, level=0.5, spacing=tuple(voxel), step_size=step, allow_degenerate=False
+        )
+        v = v - (step + 1) * voxel + np.asarray(origin_um, dtype=np.float64)
+        mesh = trimesh.Trimesh(v, f, process=True)
+        mesh.fix_normals()
+        if mesh.is_watertight:
+            return mesh
+    raise ValueError(f"marching cubes gave no watertight surface for a mask of {int(mask.sum())} voxels")
 
 
 def branch_geometries(
