@@ -16,7 +16,7 @@ pytestmark = pytest.mark.workflow
 
 def registered_figures(workdir) -> list[str]:
     """Figure targets the workflow defines, read from a dry run's job list."""
-    proc = snakemake(workdir, "-n", "--cores", "1", "--configfile", "config/smoke.yaml", "all")
+    proc = snakemake(workdir, "all", "-n", "--cores", "1", "--configfile", "config/smoke.yaml")
     return sorted(set(re.findall(r"results/figures/(\w+)\.png", proc.stdout + proc.stderr)))
 
 
@@ -71,3 +71,14 @@ def test_lint_has_no_lint_but_the_conda_one(tmp_path):
     others = [t for t in lints if "conda environment or container" not in t]
     assert "Traceback" not in text
     assert others == [], text[-4000:]
+
+
+def test_numbers_do_not_depend_on_cores_or_on_the_split_into_jobs(smoke_run, tmp_path):
+    """The push-and-jiggle ensemble rerun with one core and one replicate per job gives the same
+    table, to the bit, as the smoke run (two cores, four replicates per job)."""
+    table = "results/figures/figS4/trajectories.csv"
+    workdir = copy_workflow(tmp_path / "split")
+    (workdir / "split.yaml").write_text("trees:\n  block_size: 1\n")
+    proc = snakemake(workdir, table, "--cores", "1", "--configfile", "config/smoke.yaml", "split.yaml")
+    assert "trees_push" in proc.stdout + proc.stderr
+    assert (workdir / table).read_bytes() == (smoke_run / table).read_bytes()
