@@ -155,4 +155,3 @@ rule sem_paper_rows:
         "Figure 2f rows for the paper comparison"
     script:
         "../scripts/sem_paper_rows.py"
-
