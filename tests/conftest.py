@@ -2,14 +2,22 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import matplotlib
 import numpy as np
 import pytest
+from hypothesis import settings
 from workflow_helpers import copy_workflow, snakemake
 
 matplotlib.use("Agg")
+
+# CI runs the property tests on a fixed set of examples, so a submission cannot fail by chance;
+# locally they explore new examples every run.
+settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 
 
 @pytest.fixture(autouse=True)

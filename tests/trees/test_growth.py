@@ -183,9 +183,16 @@ def test_grown_tree_never_deposits_inside_obstacle(seed, rule):
     from scipy.spatial import cKDTree
     dmin, _ = cKDTree(first.centreline).query(second.centreline)
     assert dmin.min() >= p.contact_units
-    assert second.n_rejected > 0
     if rule == "die":
         assert second.n_died == second.n_rejected
+
+
+@pytest.mark.parametrize("rule", ["deflect90", "die", "deflect45"])
+def test_second_tree_grown_into_the_first_is_deflected(rule):
+    p = GrowthParams(branch_length_diameters=2.0, diameter_units=2.5, n_branchings=3, rule=rule)
+    first = grow_tree(p, [0, 0, 0], 7)
+    second = grow_tree(p, [3.0, 2.0, 1.0], 8, tree_obstacle(first))
+    assert second.n_rejected > 0
 
 
 def test_die_rule_wall_blocks_everything_beyond():

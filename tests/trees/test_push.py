@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from tangle.geometry.directions import uniform_unit
 from tangle.rng import generator
 from tangle.trees.bodies import tree_body
 from tangle.trees.growth import GrowthParams
@@ -15,7 +16,6 @@ from tangle.trees.push import (
     apart_trajectories,
     control_trajectories,
     placed,
-    uniform_rotation,
 )
 
 G = GrowthParams(n_branchings=2)
@@ -24,7 +24,7 @@ PUSH = PushParams(start_separation_units=120.0, control_separation_units=90.0)
 
 def test_uniform_rotation_is_unit_and_isotropic():
     rng = generator(0, "test")
-    q = np.array([uniform_rotation(rng) for _ in range(4000)])
+    q = np.array([uniform_unit(rng, 4) for _ in range(4000)])
     np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-12)
     # uniform on SO(3): E[w^2] = 1/4 for every component
     np.testing.assert_allclose((q**2).mean(axis=0), 0.25, atol=0.02)
@@ -33,7 +33,7 @@ def test_uniform_rotation_is_unit_and_isotropic():
 def test_placed_puts_centre_of_mass_where_asked():
     a, _, _ = nearby_pair(G, 1, 0)
     body = tree_body(a, 1.0)
-    q = uniform_rotation(generator(1, "q"))
+    q = uniform_unit(generator(1, "q"), 4)
     moved = placed(body, q, [10.0, -3.0, 7.0])
     np.testing.assert_allclose(moved.centre_of_mass_world, [10, -3, 7], atol=1e-9)
 

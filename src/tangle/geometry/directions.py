@@ -1,4 +1,4 @@
-"""Evenly spread unit directions on the sphere (Fibonacci lattice)."""
+"""Unit directions: evenly spread on the sphere (Fibonacci lattice), or uniformly random."""
 
 from __future__ import annotations
 
@@ -15,3 +15,13 @@ def fibonacci_directions(n: int) -> np.ndarray:
     r = np.sqrt(np.maximum(0.0, 1.0 - z * z))
     phi = i * np.pi * (3.0 - np.sqrt(5.0))
     return np.column_stack([r * np.cos(phi), r * np.sin(phi), z])
+
+
+def uniform_unit(rng: np.random.Generator, dim: int = 3) -> np.ndarray:
+    """A unit vector uniform on the sphere in ``dim`` dimensions (normalised Gaussian): a random
+    direction for dim = 3, a uniform random rotation as a unit quaternion (w, x, y, z) for dim = 4."""
+    while True:
+        v = rng.normal(size=dim)
+        n = float(np.linalg.norm(v))
+        if n > 1e-12:
+            return v / n

@@ -11,6 +11,7 @@ from dataclasses import astuple, replace
 
 import numpy as np
 
+from tangle.geometry.directions import uniform_unit
 from tangle.rng import generator
 from tangle.trees.growth import GrowthParams, PointObstacle, Tree, grow_tree, tree_obstacle
 
@@ -29,15 +30,6 @@ def _kernel_seed(rng: np.random.Generator) -> int:
     return int(rng.integers(0, 2**63, dtype=np.uint64))
 
 
-def random_unit_vector(rng: np.random.Generator) -> np.ndarray:
-    """A direction uniform on the unit sphere (normalised Gaussian)."""
-    while True:
-        v = rng.normal(size=3)
-        n = float(np.linalg.norm(v))
-        if n > 1e-12:
-            return v / n
-
-
 def free_seed_point(rng: np.random.Generator, centre, radius_units: float,
                     obstacle: PointObstacle, contact_units: float, max_tries: int = 1000):
     """A point at ``radius_units`` from ``centre`` in a uniform random direction, redrawn while it
@@ -46,7 +38,7 @@ def free_seed_point(rng: np.random.Generator, centre, radius_units: float,
     Returns (point (3,), number of redraws).
     """
     for tries in range(max_tries):
-        p = np.asarray(centre, dtype=np.float64) + radius_units * random_unit_vector(rng)
+        p = np.asarray(centre, dtype=np.float64) + radius_units * uniform_unit(rng, 3)
         if not obstacle.hits(p, contact_units):
             return p, tries
     raise RuntimeError(f"no free seed point at radius {radius_units} after {max_tries} draws")

@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from tangle.geometry.bodies import Body
+from tangle.geometry.directions import uniform_unit
 from tangle.geometry.pose import Pose
 from tangle.motion import JiggleParameters, Scene, push_and_jiggle
 from tangle.rng import generator
@@ -27,7 +28,6 @@ from tangle.trees.pairs import (
     apart_pair,
     nearby_pair,
     param_keys,
-    random_unit_vector,
 )
 
 SCENE_CONTROL = "trees_control"
@@ -71,15 +71,6 @@ class PushParams:
                                 push_step=self.push_step_units)
 
 
-def uniform_rotation(rng: np.random.Generator) -> np.ndarray:
-    """A unit quaternion (w, x, y, z) uniform on SO(3) (normalised 4D Gaussian)."""
-    while True:
-        q = rng.normal(size=4)
-        n = float(np.linalg.norm(q))
-        if n > 1e-12:
-            return q / n
-
-
 def run_pair(static: Body, moving: Body, params: PushParams, cycles: int, kicks: int, seed: int,
              scene_name: str, replicate: int):
     """The engine's push-and-jiggle of ``moving`` against ``static`` (a JiggleResult)."""
@@ -116,8 +107,8 @@ def apart_trajectories(growth: GrowthParams, push: PushParams, seed: int, start:
         a, b = apart_pair(growth, seed, r)
         rng = generator(seed, SCENE_PUSH, *param_keys(growth), "placement", r)
         static = tree_body(a, push.voxel_units)
-        centre = static.centre_of_mass_world + push.start_separation_units * random_unit_vector(rng)
-        moving = placed(tree_body(b, push.voxel_units), uniform_rotation(rng), centre)
+        centre = static.centre_of_mass_world + push.start_separation_units * uniform_unit(rng, 3)
+        moving = placed(tree_body(b, push.voxel_units), uniform_unit(rng, 4), centre)
         res = run_pair(static, moving, push, cycles, kicks, seed, f"{SCENE_PUSH}_{kicks}", r)
         rows += _trajectory_rows("A", "none", kicks, r, res)
     return pd.DataFrame(rows, columns=COLUMNS)
