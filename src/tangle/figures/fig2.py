@@ -20,7 +20,7 @@ from matplotlib.gridspec import GridSpec
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 from tangle.figures.confinement import diffusion_bars, drag_cdf, msd_curves
-from tangle.figures.style import panel_label, suptitle
+from tangle.figures.style import equal_3d, panel_label, suptitle
 
 ROLE_COLOURS = {"target": "0.6", "partner": "tab:blue", "third": "tab:orange"}
 PAPER_MEAN_Z, PAPER_SD_Z, PAPER_SHARE_Z2 = 4.2, 2.7, 0.92
@@ -40,14 +40,7 @@ def render_branches(ax, meshes: list[trimesh.Trimesh], colours, title: str) -> N
         rgb = np.array(plt.matplotlib.colors.to_rgb(colour))
         coll = Poly3DCollection(mesh.vertices[mesh.faces], facecolors=shade[:, None] * rgb, linewidths=0)
         ax.add_collection3d(coll)
-    centre, half = 0.5 * (lo + hi), 0.5 * float(np.max(hi - lo))
-    ax.set_xlim(centre[0] - half, centre[0] + half)
-    ax.set_ylim(centre[1] - half, centre[1] + half)
-    ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_box_aspect((1, 1, 1))
-    ax.set_xlabel("x (um)", labelpad=-8)
-    ax.set_ylabel("y (um)", labelpad=-8)
-    ax.set_zlabel("z (um)", labelpad=-8)
+    equal_3d(ax, lo, hi, "um")
     ax.tick_params(labelsize=6, pad=-2)
     ax.set_title(title)
 

@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.gridspec import GridSpec
 
-from tangle.figures.style import panel_label, suptitle
+from tangle.figures.style import equal_3d, panel_label, suptitle
 
 KIND_STYLE = {"A": ("0.55", "A: grown apart, pushed and jiggled"),
               "G": ("tab:blue", "G: second tree grown nearby"),
@@ -42,15 +42,7 @@ def render_trees(ax, points: pd.DataFrame, title: str, labels=None, marker_size:
     sel = points[points["label"].isin(labels)]
     lo = sel[["x", "y", "z"]].min().to_numpy()
     hi = sel[["x", "y", "z"]].max().to_numpy()
-    c = (lo + hi) / 2
-    h = max((hi - lo).max() / 2, 1.0)
-    ax.set_xlim(c[0] - h, c[0] + h)
-    ax.set_ylim(c[1] - h, c[1] + h)
-    ax.set_zlim(c[2] - h, c[2] + h)
-    ax.set_box_aspect((1, 1, 1))
-    ax.set_xlabel("x (units)", labelpad=-10)
-    ax.set_ylabel("y (units)", labelpad=-10)
-    ax.set_zlabel("z (units)", labelpad=-10)
+    equal_3d(ax, lo, hi, "units")
     ax.tick_params(labelsize=5, pad=-4)
     ax.set_title(title, fontsize=8)
 
