@@ -2,10 +2,11 @@
 
 Run as ``python benchmarks/bench_sem.py [--big N] [--chain M]``; prints tables and writes
 ``benchmarks/results/sem.md`` (after every section). Stages on synthetic stacks of 256^3 (64 um at
-0.25 um) and 512^3 (64 um at 0.125 um); the whole blockwise chain on an M^3 stack (default 1024)
-and the slab render of the synthetic 64 um block at M^3;
-blockwise against whole-volume segmentation on an N^3 stack (default 512). The M^3 and N^3 stacks
-are tiled from the 256^3 synthetic stack (mirrored tiles) and read from Zarr on disk.
+0.25 um) and 512^3 (64 um at 0.125 um); one synthetic M^3 stack at 0.25 um (default 1024^3, a
+256 um block) grown, rendered into Zarr and analysed end to end with every stage blockwise, and
+the slab render of the synthetic 64 um block at M^3; blockwise against whole-volume segmentation
+on an N^3 stack (default 512), tiled from the 256^3 synthetic stack (mirrored tiles) and read from
+Zarr on disk.
 """
 
 from __future__ import annotations
@@ -170,19 +171,27 @@ def tiled_stack(folder: Path, n: int, tile):
     return read_stack(folder / "big.zarr")
 
 
-def bench_chain_blockwise(lines, n: int, tile, core: int, model):
-    """Every stage of the blockwise chain on one tiled n^3 stack (Zarr in, Zarr labels)."""
+def bench_end_to_end(lines, n: int, voxel_um: float, core: int, model):
+    """One synthetic n^3 stack at ``voxel_um`` rendered into Zarr, then every stage of the
+    blockwise chain on it, as the workflow runs a stack larger than ``sem.max_in_memory_voxels``."""
     chain = ChainParams()
     geometry = BranchGeometryParams()
+    params = SyntheticParams(side_um=n * voxel_um, voxel_um=(voxel_um,) * 3)
     rows = []
-    with tempfile.TemporaryDirectory() as tmp:
+
+    def done(name, p):
+        rows.append((name, p))
+        print(f"{name}: {p.seconds:.1f} s, {p.extra_mb:.0f} MB", flush=True)
+
+    with tempfile.TemporaryDirectory(dir=Path(__file__).parent) as tmp:
         with Peak() as p:
-            stack = tiled_stack(Path(tmp), n, tile)
-        rows.append(("input: tile the 256^3 stack into a Zarr (not part of the chain)", p))
+            truth = generate_zarr(params, 1, 0, "bench", Path(tmp) / "image.zarr", Path(tmp) / "truth.zarr")
+        done(f"synthetic stack (grow {len(truth.grown.centre)} cells + slab render into Zarr)", p)
+        stack = read_stack(Path(tmp) / "image.zarr")
         labels = create_zarr(Path(tmp) / "labels.zarr", stack.shape, np.int32, stack.voxel_um)
         with Peak() as p:
             seg = segment_blockwise(stack, labels, chain.segment, core_voxels=core)
-        rows.append((f"cells, blockwise ({seg.n_cells} cells)", p))
+        done(f"cells, blockwise ({seg.n_cells} cells; {len(truth.cells)} true)", p)
         with Peak() as p:
             scan = scan_labels(
                 labels,
@@ -196,29 +205,27 @@ def bench_chain_blockwise(lines, n: int, tile, core: int, model):
                 core,
             )
             pairs = pair_features(scan.contacts, scan.shapes)
-        rows.append((f"shapes, contacts and features, blockwise ({len(pairs)} contacts)", p))
+        done(f"shapes, contacts and features, blockwise ({len(pairs)} contacts)", p)
         with Peak() as p:
             bonds = optimal_bonds(model.edge_weights(pairs))
             branch = branches(len(scan.shapes), bonds)
-        rows.append((f"bonds (scores + Edmonds) and branches ({len(bonds)} bonds)", p))
+        done(f"bonds (scores + Edmonds) and branches ({len(bonds)} bonds)", p)
         with Peak() as p:
             geoms = branch_geometries_from_crops(labels, branch, scan.cell_box, stack.voxel_um, geometry)
-        rows.append((f"branch geometry from crops ({len(geoms)} branches: surface, hull, alpha)", p))
+        done(f"branch geometry from crops ({len(geoms)} branches: surface, hull, alpha)", p)
         with Peak() as p:
             z = coordination(geoms, geometry.penetration_tol_um)
-        rows.append((f"coordination numbers (mean z {z.mean():.2f})", p))
-    n_blocks = int(np.ceil(n / core)) ** 3
+        done(f"coordination numbers (mean z {z.mean():.2f})", p)
     lines.append(
-        f"## Whole chain, blockwise, on a {n}^3 stack ({n**3 / 2**20:.0f} MiB uint8, tiled from the "
-        f"256^3 stack; {n_blocks} blocks of {core}^3, Zarr on disk)\n"
+        f"## End to end on one synthetic {n}^3 stack ({n * voxel_um:g} um at {voxel_um:g} um; "
+        f"blocks of {core}^3, Zarr on disk)\n"
     )
     lines.append("| stage | seconds | peak extra memory (MB) |\n| --- | --- | --- |")
     for name, p in rows:
         lines.append(f"| {name} | {p.seconds:.1f} | {p.extra_mb:.0f} |")
-    total = sum(p.seconds for _, p in rows[1:])
     lines.append(
-        f"\nchain total {total / 60:.1f} min; peak extra memory of any stage "
-        f"{max(p.extra_mb for _, p in rows[1:]):.0f} MB (a whole {n}^3 int32 label volume alone is "
+        f"\ntotal {sum(p.seconds for _, p in rows) / 60:.1f} min; peak extra memory of any stage "
+        f"{max(p.extra_mb for _, p in rows):.0f} MB (a whole {n}^3 int32 label volume alone is "
         f"{4 * n**3 / 2**20:.0f} MB)\n"
     )
 
@@ -271,7 +278,9 @@ def bench_big(lines, n: int, tile, core: int):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--big", type=int, default=512, help="side of the blockwise stack (0 = skip)")
-    ap.add_argument("--chain", type=int, default=1024, help="side of the blockwise chain stack (0 = skip)")
+    ap.add_argument(
+        "--chain", type=int, default=1024, help="side of the synthetic stack run end to end (0 = skip)"
+    )
     ap.add_argument("--core", type=int, default=192, help="core side of the blockwise blocks")
     args = ap.parse_args()
     lines = [
@@ -287,13 +296,13 @@ def main():
         RESULTS.write_text(text + "\n")
         return text
 
-    bench_kernel(lines)
     model_params = SyntheticParams(side_um=40.0, voxel_um=(0.25,) * 3)
     model = calibrate([generate(model_params, 1, i, "bench-cal") for i in range(2)], ChainParams())
+    bench_kernel(lines)
     tile = bench_stages(lines, 0.25, model).image
     write()
     if args.chain:
-        bench_chain_blockwise(lines, args.chain, tile, args.core, model)
+        bench_end_to_end(lines, args.chain, 0.25, args.core, model)
         write()
         bench_render_blockwise(lines, args.chain)
         write()

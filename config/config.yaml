@@ -55,7 +55,7 @@ sem:
   packing: 0.38
   branch_cells: 20.0
   cells_per_cluster: 150.0
-  calibration_stacks: 2
+  calibration_stacks: 4
   calibration_side_um: 48.0
   quality_stacks: 10
   accuracy_voxel_um: [0.25, 0.5, 0.75]

@@ -22,7 +22,7 @@ from tangle.sem.branches import (
     penetration_matrix,
 )
 from tangle.sem.chain import ChainParams, calibrate
-from tangle.sem.contacts import cell_shapes, contacts, pair_features
+from tangle.sem.contacts import cell_shapes, contacts, pair_features, with_ring_brightness
 from tangle.sem.jobs import branches_step
 from tangle.sem.segment import SegmentParams, segment_cells
 from tangle.sem.settings import SemSettings
@@ -45,6 +45,7 @@ def in_memory(toy_stack, model):
     seg = segment_cells(toy_stack.image, voxel, PARAMS.segment)
     shapes = cell_shapes(seg.labels, voxel)
     table = contacts(seg.labels, seg.smooth, seg.high, voxel, PARAMS.reach_um)
+    table = with_ring_brightness(table, shapes, seg.smooth, voxel, seg.high)
     pairs = pair_features(table, shapes)
     bonds = optimal_bonds(model.edge_weights(pairs))
     branch = branches(len(shapes), bonds)
@@ -76,7 +77,8 @@ def test_blockwise_stages_equal_the_in_memory_stages(toy_stack, model, in_memory
     # bounding boxes: those of find_objects
     boxes = [(*(s.start for s in sl), *(s.stop for s in sl)) for sl in ndimage.find_objects(seg.labels)]
     np.testing.assert_array_equal(scan.cell_box, np.array(boxes))
-    # contacts: every interface face once, same sums
+    assert shapes.truncated.any() and not shapes.truncated.all()
+    # contacts: every interface face once, same sums; the same bud-scar rings
     assert len(table) > 50
     pd.testing.assert_frame_equal(scan.contacts, table, check_dtype=False, rtol=1e-9, atol=1e-12)
     got_pairs = pair_features(scan.contacts, scan.shapes)

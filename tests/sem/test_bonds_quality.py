@@ -9,8 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tangle.sem.bonds import BondModel, Logistic, branches, optimal_bonds
-from tangle.sem.quality import adjusted_rand_index, average_precision, match_cells
+from tangle.sem.bonds import BondModel, BoostedTrees, Logistic, branches, optimal_bonds
+from tangle.sem.quality import adjusted_rand_index, average_precision, match_cells, partition_scores
 
 
 def test_logistic_recovers_known_coefficients():
@@ -71,17 +71,43 @@ def test_optimal_bonds_is_the_best_branching(seed):
     assert b.max() + 1 == n - len(bonds)  # a forest: components = nodes - edges
 
 
+def _xor_table(n, seed):
+    """Bonded where two features share a sign: an interaction no logistic model can follow."""
+    rng = np.random.default_rng(seed)
+    x = rng.uniform(-1, 1, (n, 2))
+    return pd.DataFrame({"a": np.arange(n), "b": np.arange(n) + n, "f0": x[:, 0], "f1": x[:, 1]}), (
+        x[:, 0] * x[:, 1] > 0
+    )
+
+
+def test_boosted_trees_follow_an_interaction_a_logistic_cannot():
+    table, y = _xor_table(4000, 1)
+    test, y_test = _xor_table(2000, 2)
+    trees = BoostedTrees.fit(table, y, ("f0", "f1"))
+    linear = Logistic.fit(table, y, ("f0", "f1"))
+    assert np.mean((trees.log_odds(test) > 0) == y_test) > 0.95
+    assert np.mean((linear.log_odds(test) > 0) == y_test) < 0.65
+    # a function of the data alone
+    again = BoostedTrees.fit(table, y, ("f0", "f1"))
+    np.testing.assert_array_equal(again.log_odds(test), trees.log_odds(test))
+
+
 def test_bond_model_round_trip(tmp_path):
-    lg = Logistic(("f",), (0.0,), (1.0,), (2.0,), -1.0)
-    model = BondModel(lg, Logistic(("g",), (0.0,), (1.0,), (1.0,), 0.0))
-    model.save(tmp_path / "m.json")
-    assert BondModel.load(tmp_path / "m.json") == model
-    pairs = pd.DataFrame({"a": [1], "b": [2], "f": [1.0], "g": [0.0]})
-    w = model.edge_weights(pairs)
-    # p_dir = 0.5 both ways: weight = logit(p_pair) = 2 * 1 - 1
-    np.testing.assert_allclose(w.weight, [1.0, 1.0])
+    table, y = _xor_table(500, 3)
+    table["g"] = 0.0
+    model = BondModel(BoostedTrees.fit(table, y, ("f0", "f1")), Logistic(("g",), (0.0,), (1.0,), (1.0,), 0.0))
+    model.save(tmp_path / "m.pkl")
+    loaded = BondModel.load(tmp_path / "m.pkl")
+    w = model.edge_weights(table)
+    pd.testing.assert_frame_equal(loaded.edge_weights(table), w)
+    # p_dir = 0.5 both ways: both directions weigh logit(p_pair)
+    np.testing.assert_allclose(w.weight[: len(table)], model.pair.log_odds(table))
+    np.testing.assert_allclose(w.weight[len(table) :], model.pair.log_odds(table))
     with pytest.raises(FileNotFoundError):
-        BondModel.load(tmp_path / "none.json")
+        BondModel.load(tmp_path / "none.pkl")
+    (tmp_path / "bad.pkl").write_text("not a model")
+    with pytest.raises(ValueError, match="not a tangle bond model"):
+        BondModel.load(tmp_path / "bad.pkl")
 
 
 def _ari_reference(a, b):
@@ -117,3 +143,19 @@ def test_average_precision_and_matching():
     assert (tp, fp, fn) == (0, 1, 2) and ap == 0.0
     m = match_cells(truth, merged)
     assert m.iou.iloc[0] == pytest.approx(0.5)
+
+
+def test_partition_scores_leave_out_slivers_and_count_exact_branches():
+    """True cells 1-2-3 bonded (3 a sliver below the voxel floor) and 4-5 bonded; 6 alone. The
+    sliver is left out, so {1, 2} must come out as one branch; a prediction splitting 4 from 5
+    recovers two of the three true branches exactly."""
+    cells = pd.DataFrame({"label": [1, 2, 3, 4, 5, 6], "voxels": [900, 800, 20, 700, 600, 500]})
+    bonds = pd.DataFrame({"mother": [0, 1, 3], "daughter": [1, 2, 4], "broken": [False, False, False]})
+    match = pd.DataFrame({"label": [1, 2, 3, 4, 5], "true_label": [1, 2, 4, 5, 6], "iou": 0.9})
+    right = partition_scores(cells, bonds, match, np.array([0, 0, 1, 1, 2]), 100)
+    assert right["branches_true"] == 3 and right["branches_exact_share"] == 1.0 and right["ari"] == 1.0
+    split = partition_scores(cells, bonds, match, np.array([0, 0, 1, 2, 3]), 100)
+    assert split["branches_exact_share"] == pytest.approx(2 / 3) and split["ari"] < 1.0
+    # with the sliver counted (floor 10 voxels), {1, 2, 3} cannot be recovered: 3 has no prediction
+    strict = partition_scores(cells, bonds, match, np.array([0, 0, 1, 1, 2]), 10)
+    assert strict["branches_exact_share"] == pytest.approx(2 / 3)

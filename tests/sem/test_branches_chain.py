@@ -95,8 +95,9 @@ def test_chain_beats_trivial_partitions(toy_stack, toy_training):
     touching = result.pairs[result.pairs.direct_area_um2 > 0]
     all_bonded = branches(len(result.shapes), pd.DataFrame({"mother": touching.a, "child": touching.b}))
     no_bonds = np.arange(len(result.shapes))
-    base_all = partition_scores(toy_stack.cells, match, all_bonded)
-    base_none = partition_scores(toy_stack.cells, match, no_bonds)
+    min_vox = int(np.ceil(params.segment.min_cell_volume_um3 / np.prod(toy_stack.voxel_um)))
+    base_all = partition_scores(toy_stack.cells, toy_stack.bonds, match, all_bonded, min_vox)
+    base_none = partition_scores(toy_stack.cells, toy_stack.bonds, match, no_bonds, min_vox)
     assert row["ari"] > max(base_all["ari"], base_none["ari"]) + 0.3
     assert row["branches_exact_share"] > base_none["branches_exact_share"]
     assert row["branches_exact_share"] > base_all["branches_exact_share"] + 0.2

@@ -6,6 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tangle.sem._kernels import (
+    grid_neighbours,
     rasterise_nearest_two,
     scar_ring_mask,
     spheroid_distance,
@@ -80,7 +81,7 @@ def test_overlap_kernel_matches_numpy(seed):
     a1, a2 = rng.uniform(1.5, 4, 2)
     b1, b2 = a1 / rng.uniform(1, 3), a2 / rng.uniform(1, 3)
     got = spheroid_overlaps(
-        c1, u1, a1, b1, 1, c2[None], u2[None], np.array([a2]), np.array([b2]), 1, -1, probe, 0.97
+        c1, u1, a1, b1, 1, c2[None], u2[None], np.array([a2]), np.array([b2]), np.array([0]), -1, probe, 0.97
     )
     assert got == _reference_overlap(c1, u1, a1, b1, c2, u2, a2, b2, probe, 0.97)
 
@@ -89,10 +90,31 @@ def test_overlap_of_spheres_and_mother_skip():
     probe = unit_ball_probe()
     c = np.zeros((1, 3))
     u = np.array([[1.0, 0.0, 0.0]])
-    args = (u[0], 1.0, 1.0, 1, c, u, np.ones(1), np.ones(1), 1)
+    args = (u[0], 1.0, 1.0, 1, c, u, np.ones(1), np.ones(1), np.array([0]))
     assert spheroid_overlaps(np.array([1.5, 0, 0]), *args, -1, probe, 1.0)
     assert not spheroid_overlaps(np.array([2.1, 0, 0]), *args, -1, probe, 1.0)
     assert not spheroid_overlaps(np.array([1.5, 0, 0]), *args, 0, probe, 1.0)  # skip = the mother
+
+
+@given(st.integers(0, 10_000), st.floats(0.5, 9.0), st.floats(1.0, 5.0))
+@settings(max_examples=40, deadline=None)
+def test_grid_neighbours_hold_every_cell_within_reach(seed, reach, cell_um):
+    rng = np.random.default_rng(seed)
+    box = np.array([20.0, 13.0, 7.0])
+    centres = rng.uniform(0, 1, (300, 3)) * box
+    dims = np.ceil(box / cell_um).astype(np.int64)
+    head = np.full(int(np.prod(dims)), -1, dtype=np.int64)
+    nxt = np.full(300, -1, dtype=np.int64)
+    for i, c in enumerate(centres):
+        g = np.minimum((c // cell_um).astype(np.int64), dims - 1)
+        k = (g[0] * dims[1] + g[1]) * dims[2] + g[2]
+        nxt[i], head[k] = head[k], i
+    out = np.empty(300, dtype=np.int64)
+    for q in rng.uniform(-2, 1, (20, 3)) * box:
+        got = out[: grid_neighbours(q, reach, head, nxt, cell_um, dims, out)]
+        assert len(set(got)) == len(got)  # each cell once
+        near = np.flatnonzero(np.linalg.norm(centres - q, axis=1) < reach)
+        assert set(near) <= set(got)
 
 
 def test_rasterise_matches_numpy_reference():

@@ -10,7 +10,7 @@ from scipy import ndimage
 from tangle.rng import generator
 from tangle.sem.bonds import branches
 from tangle.sem.cluster import Cells, ClusterParams, fracture, grow
-from tangle.sem.render import RenderParams, render_into
+from tangle.sem.render import RenderParams, render_into, touching_pairs
 from tangle.sem.stack_io import read_stack
 from tangle.sem.synthetic import SyntheticParams, generate, generate_zarr, toy_params
 
@@ -179,7 +179,7 @@ def test_fracture_gap_separates_broken_neighbours():
             np.zeros(2, int),
         )
         labels = np.empty((40, 40, 60), dtype=np.int32)
-        render_into(
+        _, pairs = render_into(
             cells,
             np.array([0.0, gap]),
             np.full(3, 0.125),
@@ -191,6 +191,38 @@ def test_fracture_gap_separates_broken_neighbours():
         )
         touching = ndimage.binary_dilation(labels == 1) & (labels == 2)
         assert touching.any() != broken
+        assert ([1, 2] in pairs.tolist()) != broken
+
+
+def test_touching_pairs_equal_a_brute_force_count():
+    rng = np.random.default_rng(2)
+    labels = rng.integers(0, 5, (7, 6, 5)).astype(np.int32)
+    found = set()
+    for z, y, x in np.ndindex(labels.shape):
+        for dz, dy, dx in ((1, 0, 0), (0, 1, 0), (0, 0, 1)):
+            if z + dz < 7 and y + dy < 6 and x + dx < 5:
+                a, b = labels[z, y, x], labels[z + dz, y + dy, x + dx]
+                if a and b and a != b:
+                    found.add((min(a, b), max(a, b)))
+    assert set(map(tuple, touching_pairs(labels).tolist())) == found
+
+
+def test_intact_bonds_are_visible_where_their_cells_touch(toy_stack):
+    """Ground truth: an intact bond is in the block exactly when its two cells share a voxel face
+    there (the neck is visible), whether or not the bud site itself lies inside."""
+    s = toy_stack
+    pairs = set(map(tuple, touching_pairs(s.labels).tolist()))
+    visible = set(s.cells.cell)
+    intact = s.bonds[~s.bonds.broken]
+    assert len(intact) > 20
+    for m, d in zip(intact.mother, intact.daughter, strict=True):
+        assert (min(m, d) + 1, max(m, d) + 1) in pairs
+    shown = set(zip(intact.mother, intact.daughter, strict=True))
+    g = s.grown
+    for d in range(g.n):
+        m = g.mother[d]
+        if m >= 0 and not g.broken[d] and m in visible and d in visible and (m, d) not in shown:
+            assert (min(m, d) + 1, max(m, d) + 1) not in pairs
 
 
 def test_parameter_validation_names_the_parameter():

@@ -1,14 +1,13 @@
 """The SEM part of the smoke workflow run: Figure 2 panels, meshes, quality, paper rows, and the
 same rules on a user's TIFF stack."""
 
-import json
-
 import numpy as np
 import pandas as pd
 import pytest
 import trimesh
 from workflow_helpers import copy_workflow, snakemake
 
+from tangle.sem.bonds import BondModel
 from tangle.sem.stack_io import read_stack, write_tiff
 
 pytestmark = pytest.mark.workflow
@@ -32,8 +31,8 @@ def test_fig2_outputs(smoke_run):
     assert (rows.input == "synthetic").all()
     acc = pd.read_csv(r / "accuracy/sem.csv")
     assert set(acc.panel) == {"segmentation"} and acc.is_default.sum() == 1
-    model = json.loads((r / "sem/bond_model.json").read_text())
-    assert set(model) == {"pair", "direction"}
+    model = BondModel.load(r / "sem/bond_model.pkl")
+    assert set(model.pair.features) >= {"ring_brightness", "truncated"}
 
 
 def test_same_rules_run_on_a_user_tiff(smoke_run, tmp_path):

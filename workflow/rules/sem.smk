@@ -35,7 +35,7 @@ rule sem_calibrate:
     input:
         stack=SEM_STACK,
     output:
-        model="results/sem/bond_model.json",
+        model="results/sem/bond_model.pkl",
     log:
         log_path("sem_calibrate"),
     benchmark:

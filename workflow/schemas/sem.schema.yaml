@@ -58,7 +58,7 @@ properties:
     type: integer
     minimum: 1
     maximum: 100
-    default: 2
+    default: 4
     description: synthetic stacks (seeds apart from the evaluated ones) the bond model is fitted on (count)
   calibration_side_um:
     type: number

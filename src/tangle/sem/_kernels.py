@@ -38,8 +38,34 @@ def spheroid_distance(s, r, a, b):
 
 
 @njit(cache=True)
-def spheroid_overlaps(c, u, a, b, i, centres, axes, half_lengths, half_widths, n, skip, probe, shrink):
-    """True if spheroid i (c, u, a, b), shrunk by ``shrink``, overlaps any of the first ``n`` cells.
+def grid_neighbours(c, reach, head, nxt, cell_um, dims, out):
+    """Write to ``out`` the cells filed in the grid cells within ``reach`` um of point c (every
+    cell whose centre is that close, and some farther) and return their count. The grid has
+    ``dims`` cells of ``cell_um`` um from the origin; ``head[g]`` is the last cell filed in grid
+    cell g (-1 for none) and ``nxt[i]`` the one filed there before cell i."""
+    lo = np.empty(3, dtype=np.int64)
+    hi = np.empty(3, dtype=np.int64)
+    for k in range(3):
+        lo[k] = min(max(int(np.floor((c[k] - reach) / cell_um)), 0), dims[k] - 1)
+        hi[k] = min(max(int(np.floor((c[k] + reach) / cell_um)), 0), dims[k] - 1)
+    count = 0
+    for gz in range(lo[0], hi[0] + 1):
+        for gy in range(lo[1], hi[1] + 1):
+            for gx in range(lo[2], hi[2] + 1):
+                j = head[(gz * dims[1] + gy) * dims[2] + gx]
+                while j >= 0:
+                    out[count] = j
+                    count += 1
+                    j = nxt[j]
+    return count
+
+
+@njit(cache=True)
+def spheroid_overlaps(
+    c, u, a, b, i, centres, axes, half_lengths, half_widths, candidates, skip, probe, shrink
+):
+    """True if spheroid i (c, u, a, b), shrunk by ``shrink``, overlaps any of the ``candidates``
+    (cell indices).
 
     ``probe`` holds points of the unit ball (k, 3: axial, two radial) scaled onto both shapes; cell
     ``skip`` (the mother, fused at the neck by design) is ignored. Symmetric: the probes of each
@@ -56,7 +82,8 @@ def spheroid_overlaps(c, u, a, b, i, centres, axes, half_lengths, half_widths, n
     wx = uy * vz - uz * vy
     wy = uz * vx - ux * vz
     wz = ux * vy - uy * vx
-    for j in range(n):
+    for jj in range(candidates.shape[0]):
+        j = candidates[jj]
         if j == skip or j == i:
             continue
         dx = centres[j, 0] - c[0]

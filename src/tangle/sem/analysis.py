@@ -123,8 +123,8 @@ def evaluate(
         "voxel_um": float(stack.voxel_um[0]),
     }
     row.update(cell_scores(stack.labels, res.labels, min_vox))
-    row.update(bond_scores(res.bonds, match, stack.bonds))
-    row.update(partition_scores(stack.cells, match, res.branch))
+    row.update(bond_scores(res.bonds, match, stack.cells, stack.bonds, min_vox))
+    row.update(partition_scores(stack.cells, stack.bonds, match, res.branch, min_vox))
     true_geoms, true_z = true_branch_analysis(stack, geometry)
     pred_z = dict(zip(found.table.branch, found.table.z, strict=True))
     good = match[match.iou > 0.5]

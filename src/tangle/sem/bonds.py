@@ -1,8 +1,8 @@
 """Mother-daughter bonds from scored contacts.
 
-Two logistic models, both fitted on synthetic ground truth (never by hand): ``pair`` gives the
-probability that a contact is an intact bond (symmetric features), ``direction`` the probability
-that its first cell is the mother. A directed edge a -> b weighs
+Two models, both fitted on synthetic ground truth (never by hand): ``pair`` (gradient-boosted
+trees) gives the probability that a contact is an intact bond (symmetric features), ``direction``
+(logistic) the probability that its first cell is the mother. A directed edge a -> b weighs
 ``logit(p_pair) + log(2 p_dir)``; the maximum-weight branching (Edmonds) over edges of positive
 weight gives every cell at most one mother and makes the bonds a forest. Branches are the
 connected components of that forest.
@@ -10,14 +10,16 @@ connected components of that forest.
 
 from __future__ import annotations
 
-import json
+import pickle
 from dataclasses import dataclass
 from pathlib import Path
 
 import networkx as nx
 import numpy as np
 import pandas as pd
+import sklearn
 from scipy.optimize import minimize
+from sklearn.ensemble import HistGradientBoostingClassifier
 
 from tangle.sem.branching import maximum_branching
 from tangle.sem.contacts import DIRECTION_FEATURES, PAIR_FEATURES
@@ -25,64 +27,38 @@ from tangle.sem.contacts import DIRECTION_FEATURES, PAIR_FEATURES
 
 @dataclass(frozen=True)
 class Logistic:
-    """L2-regularised logistic regression on standardised features ``z`` and, when
-    ``quadratic``, their squares (so a feature can favour a middle range, e.g. neck size)."""
+    """L2-regularised logistic regression on standardised features."""
 
     features: tuple[str, ...]
     mean: tuple[float, ...]
     scale: tuple[float, ...]
     coef: tuple[float, ...]
     intercept: float
-    quadratic: bool = False
 
     def __post_init__(self):
         k = len(self.features)
-        if not (len(self.mean) == len(self.scale) == k):
-            raise ValueError(f"mean and scale must each have {k} entries ({self.features})")
-        if len(self.coef) != (2 * k if self.quadratic else k):
-            raise ValueError(f"coef must have {2 * k if self.quadratic else k} entries")
+        if not (len(self.mean) == len(self.scale) == len(self.coef) == k):
+            raise ValueError(f"mean, scale and coef must each have {k} entries ({self.features})")
         if any(s <= 0 for s in self.scale):
             raise ValueError("scale entries must be > 0")
 
     def design(self, table: pd.DataFrame) -> np.ndarray:
-        missing = [f for f in self.features if f not in table]
-        if missing:
-            raise ValueError(f"table lacks feature columns {missing}")
-        z = (table[list(self.features)].to_numpy(dtype=np.float64) - self.mean) / self.scale
-        return np.hstack([z, z * z]) if self.quadratic else z
+        return (_columns(table, self.features) - self.mean) / self.scale
 
     def log_odds(self, table: pd.DataFrame) -> np.ndarray:
         return self.design(table) @ np.asarray(self.coef) + self.intercept
 
     @classmethod
-    def fit(
-        cls,
-        table: pd.DataFrame,
-        truth,
-        features: tuple[str, ...],
-        l2: float = 1.0,
-        quadratic: bool = False,
-    ) -> Logistic:
+    def fit(cls, table: pd.DataFrame, truth, features: tuple[str, ...], l2: float = 1.0) -> Logistic:
         """Maximum penalised likelihood (``l2`` on the standardised coefficients)."""
-        y = np.asarray(truth, dtype=np.float64)
-        if y.shape != (len(table),) or not np.all((y == 0) | (y == 1)):
-            raise ValueError("truth must be one 0/1 value per row")
-        if y.size == 0 or y.min() == y.max():
-            raise ValueError("truth must hold both classes to calibrate on")
+        y = _truth(table, truth)
         if not l2 > 0:
             raise ValueError(f"l2={l2} must be > 0")
-        x = table[list(features)].to_numpy(dtype=np.float64)
+        x = _columns(table, features)
         mean = x.mean(0)
         sd = x.std(0)
         scale = np.where(sd > 1e-12, sd, 1.0)
-        z = cls(
-            tuple(features),
-            tuple(mean),
-            tuple(scale),
-            (0.0,) * (2 * len(features) if quadratic else len(features)),
-            0.0,
-            quadratic,
-        ).design(table)
+        z = (x - mean) / scale
 
         def loss(w):
             t = z @ w[:-1] + w[-1]
@@ -91,14 +67,60 @@ class Logistic:
             return np.sum(np.logaddexp(0.0, t) - y * t) + 0.5 * l2 * np.sum(w[:-1] ** 2), grad
 
         w = minimize(loss, np.zeros(z.shape[1] + 1), jac=True, method="L-BFGS-B").x
-        return cls(tuple(features), tuple(mean), tuple(scale), tuple(w[:-1]), float(w[-1]), quadratic)
+        return cls(tuple(features), tuple(mean), tuple(scale), tuple(w[:-1]), float(w[-1]))
+
+
+@dataclass(frozen=True)
+class BoostedTrees:
+    """Gradient-boosted decision trees (scikit-learn's histogram gradient boosting) on
+    ``features``: they follow interactions a logistic model cannot, e.g. that a cell cut by the
+    block face makes its pole features unreliable."""
+
+    features: tuple[str, ...]
+    estimator: HistGradientBoostingClassifier
+
+    def log_odds(self, table: pd.DataFrame) -> np.ndarray:
+        p = self.estimator.predict_proba(_columns(table, self.features))[:, 1]
+        p = np.clip(p, 1e-9, 1.0 - 1e-9)
+        return np.log(p) - np.log1p(-p)
+
+    @classmethod
+    def fit(cls, table: pd.DataFrame, truth, features: tuple[str, ...], l2: float = 1.0) -> BoostedTrees:
+        """300 rounds of trees of at most 7 leaves at learning rate 0.1, ``l2`` on the leaf
+        values; no early stopping, so the fit is a function of the data alone."""
+        y = _truth(table, truth)
+        estimator = HistGradientBoostingClassifier(
+            max_iter=300,
+            learning_rate=0.1,
+            max_leaf_nodes=7,
+            l2_regularization=l2,
+            early_stopping=False,
+            random_state=0,
+        )
+        return cls(tuple(features), estimator.fit(_columns(table, features), y))
+
+
+def _columns(table: pd.DataFrame, features) -> np.ndarray:
+    missing = [f for f in features if f not in table]
+    if missing:
+        raise ValueError(f"table lacks feature columns {missing}")
+    return table[list(features)].to_numpy(dtype=np.float64)
+
+
+def _truth(table: pd.DataFrame, truth) -> np.ndarray:
+    y = np.asarray(truth, dtype=np.float64)
+    if y.shape != (len(table),) or not np.all((y == 0) | (y == 1)):
+        raise ValueError("truth must be one 0/1 value per row")
+    if y.size == 0 or y.min() == y.max():
+        raise ValueError("truth must hold both classes to calibrate on")
+    return y
 
 
 @dataclass(frozen=True)
 class BondModel:
     """The calibrated pair and direction models."""
 
-    pair: Logistic
+    pair: BoostedTrees
     direction: Logistic
 
     def edge_weights(self, pairs: pd.DataFrame) -> pd.DataFrame:
@@ -119,47 +141,35 @@ class BondModel:
         )
 
     def save(self, path: str | Path) -> None:
-        Path(path).write_text(
-            json.dumps({k: _as_dict(getattr(self, k)) for k in ("pair", "direction")}, indent=1)
-        )
+        """A pickle with the scikit-learn version it was made with (load only files you made)."""
+        with open(path, "wb") as f:
+            pickle.dump({"sklearn": sklearn.__version__, "model": self}, f)
 
     @classmethod
     def load(cls, path: str | Path) -> BondModel:
         path = Path(path)
         if not path.is_file():
             raise FileNotFoundError(f"bond model {path} does not exist")
-        d = json.loads(path.read_text())
-        return cls(
-            *(
-                Logistic(
-                    tuple(d[k]["features"]),
-                    tuple(d[k]["mean"]),
-                    tuple(d[k]["scale"]),
-                    tuple(d[k]["coef"]),
-                    float(d[k]["intercept"]),
-                    bool(d[k]["quadratic"]),
-                )
-                for k in ("pair", "direction")
+        try:
+            with open(path, "rb") as f:
+                saved = pickle.load(f)
+        except Exception as err:
+            raise ValueError(f"bond model {path} is not a tangle bond model: {err}") from err
+        if not (isinstance(saved, dict) and isinstance(saved.get("model"), cls)):
+            raise ValueError(f"bond model {path} is not a tangle bond model")
+        if saved["sklearn"] != sklearn.__version__:
+            raise ValueError(
+                f"bond model {path} was made with scikit-learn {saved['sklearn']}, this is "
+                f"{sklearn.__version__}: calibrate it again (delete the file and rerun)"
             )
-        )
-
-
-def _as_dict(m: Logistic) -> dict:
-    return {
-        "features": list(m.features),
-        "mean": list(m.mean),
-        "scale": list(m.scale),
-        "coef": list(m.coef),
-        "intercept": m.intercept,
-        "quadratic": m.quadratic,
-    }
+        return saved["model"]
 
 
 def fit_bond_model(pairs: pd.DataFrame, bonded, a_is_mother, l2: float = 1.0) -> BondModel:
     """Fit both models: ``bonded`` (0/1 per contact) on all contacts, ``a_is_mother`` (0/1) on the
     bonded ones."""
     bonded = np.asarray(bonded, dtype=bool)
-    pair = Logistic.fit(pairs, bonded, PAIR_FEATURES, l2, quadratic=True)
+    pair = BoostedTrees.fit(pairs, bonded, PAIR_FEATURES, l2)
     direction = Logistic.fit(pairs[bonded], np.asarray(a_is_mother)[bonded], DIRECTION_FEATURES, l2)
     return BondModel(pair, direction)
 

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 
 from tangle.sem.bonds import BondModel, branches, fit_bond_model, optimal_bonds
-from tangle.sem.contacts import cell_shapes, contacts, pair_features
+from tangle.sem.contacts import cell_shapes, contacts, pair_features, with_ring_brightness
 from tangle.sem.quality import match_cells, pair_truth
 from tangle.sem.segment import SegmentParams, check_voxel, segment_cells
 from tangle.sem.synthetic import SyntheticStack
@@ -47,6 +47,7 @@ def candidate_pairs(image: np.ndarray, voxel_um, params: ChainParams, seed: int 
     seg = segment_cells(image, voxel, params.segment, seed)
     shapes = cell_shapes(seg.labels, voxel)
     table = contacts(seg.labels, seg.smooth, seg.high, voxel, params.reach_um)
+    table = with_ring_brightness(table, shapes, seg.smooth, voxel, seg.high)
     return seg.labels, shapes, pair_features(table, shapes)
 
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tangle.sem._kernels import spheroid_overlaps
+from tangle.sem._kernels import grid_neighbours, spheroid_overlaps
 
 
 @dataclass(frozen=True)
@@ -106,19 +106,33 @@ def _unit(v):
 
 
 def _frame(u):
-    """Two unit vectors orthogonal to u and to each other."""
-    t = np.array([0.0, -u[2], u[1]]) if abs(u[0]) < 0.9 else np.array([u[2], 0.0, -u[0]])
-    v = _unit(t)
-    return v, np.cross(u, v)
+    """Two unit vectors orthogonal to u (three floats) and to each other, as float triples."""
+    tx, ty, tz = (0.0, -u[2], u[1]) if abs(u[0]) < 0.9 else (u[2], 0.0, -u[0])
+    norm = math.sqrt(tx * tx + ty * ty + tz * tz)
+    v = (tx / norm, ty / norm, tz / norm)
+    w = (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+    return v, w
 
 
 def _bud_site(c, u, a, b, polar_rad, azimuth_rad):
-    """Point on the spheroid's distal half at parametric polar angle, and the outward normal."""
+    """Point on the spheroid's distal half at parametric polar angle, and the outward normal
+    (scalar arithmetic: this runs for every bud attempt)."""
     v, w = _frame(u)
-    radial = math.cos(azimuth_rad) * v + math.sin(azimuth_rad) * w
-    point = c + a * math.cos(polar_rad) * u + b * math.sin(polar_rad) * radial
-    normal = _unit(math.cos(polar_rad) / a * u + math.sin(polar_rad) / b * radial)
-    return point, normal
+    ca, sa = math.cos(azimuth_rad), math.sin(azimuth_rad)
+    cp, sp = math.cos(polar_rad), math.sin(polar_rad)
+    radial = [ca * v[k] + sa * w[k] for k in range(3)]
+    point = np.array([c[k] + a * cp * u[k] + b * sp * radial[k] for k in range(3)])
+    normal = [cp / a * u[k] + sp / b * radial[k] for k in range(3)]
+    norm = math.sqrt(normal[0] ** 2 + normal[1] ** 2 + normal[2] ** 2)
+    return point, np.array(normal) / norm
+
+
+def _near_scar(point, scars, exclusion: float) -> bool:
+    """Whether ``point`` lies closer than ``exclusion`` (um) to any of ``scars``."""
+    limit = exclusion * exclusion
+    return any(
+        (point[0] - q[0]) ** 2 + (point[1] - q[1]) ** 2 + (point[2] - q[2]) ** 2 < limit for q in scars
+    )
 
 
 def _draw_shape(rng, p: ClusterParams):
@@ -173,10 +187,20 @@ def grow(
     probe = unit_ball_probe()
     n = 0
     total = 0.0
+    # cells filed by centre in a grid of about one cell length, so a test visits only neighbours
+    cell_um = params.mean_length_um
+    dims = np.maximum(np.ceil(box_um / cell_um).astype(np.int64), 1)
+    head = np.full(int(np.prod(dims)), -1, dtype=np.int64)
+    nxt = np.full(cap, -1, dtype=np.int64)
+    near = np.empty(cap, dtype=np.int64)
+    longest = 0.0
+
+    bz, by, bx = box_um.tolist()
 
     def fits(c, u, a, b, skip):
-        if np.any(c < 0) or np.any(c >= box_um):
+        if not (0.0 <= c[0] < bz and 0.0 <= c[1] < by and 0.0 <= c[2] < bx):
             return False
+        count = grid_neighbours(c, a + longest, head, nxt, cell_um, dims, near)
         return not spheroid_overlaps(
             c,
             u,
@@ -187,11 +211,17 @@ def grow(
             axis,
             half_length,
             half_width,
-            n,
+            near[:count],
             skip,
             probe,
             params.overlap_shrink,
         )
+
+    def file_cell(i):
+        g = np.minimum((centre[i] // cell_um).astype(np.int64), dims - 1)
+        k = (g[0] * dims[1] + g[1]) * dims[2] + g[2]
+        nxt[i] = head[k]
+        head[k] = i
 
     for f in range(n_founders):
         for _ in range(50):
@@ -206,6 +236,8 @@ def grow(
         site[n] = c - a * u
         cluster[n] = f
         scars.append([c - a * u])
+        file_cell(n)
+        longest = max(longest, a)
         n += 1
         total += 4.0 / 3.0 * np.pi * a * b * b
     d_ref = params.mean_diameter_um
@@ -223,16 +255,17 @@ def grow(
                 polar = math.radians(params.later_bud_polar_deg)
             exclusion = params.scar_exclusion_um * (2.0 * half_width[m]) / d_ref
             a, b = _draw_shape(rng, params)
+            mother_centre, mother_axis = centre[m].tolist(), axis[m].tolist()
             for _attempt in range(params.bud_attempts):
                 point, normal = _bud_site(
-                    centre[m],
-                    axis[m],
+                    mother_centre,
+                    mother_axis,
                     half_length[m],
                     half_width[m],
                     polar,
                     rng.uniform(0.0, 2.0 * np.pi),
                 )
-                if any(np.linalg.norm(point - s) < exclusion for s in scars[m]):
+                if _near_scar(point, scars[m], exclusion):
                     continue
                 c = point + (a - params.neck_overlap_um) * normal
                 if fits(c, normal, a, b, m):
@@ -241,6 +274,8 @@ def grow(
                     scars[m].append(point)
                     scars.append([point])
                     n_daughters[m] += 1
+                    file_cell(n)
+                    longest = max(longest, a)
                     n += 1
                     total += 4.0 / 3.0 * np.pi * a * b * b
                     budded = True

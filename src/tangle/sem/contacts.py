@@ -1,6 +1,7 @@
 """Contacts between segmented cells and the features that tell a mother-daughter neck from a chance
-contact: cell shape (centroid, long axis, half-length from second moments), interface size,
-brightness and resin gap, and where the interface sits on each cell (pole or flank).
+contact: cell shape (centroid, long axis, half-length from second moments; whether the block face
+cuts the cell, which makes those estimates unreliable), interface size, brightness and resin gap,
+the bud-scar ring around the interface, and where the interface sits on each cell (pole or flank).
 
 Cells are grown by ``reach_um`` before adjacency is taken, so cells parted by a thin resin gap (a
 fracture) are still candidates; the gap shows as interface voxels that were resin.
@@ -10,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+from scipy import ndimage
 from skimage.segmentation import expand_labels
 
 PAIR_FEATURES = (
@@ -22,9 +24,18 @@ PAIR_FEATURES = (
     "pole_align_min",
     "mother_pole_of_max",
     "normal_align_of_max",
+    "truncated",
+    "log_volume_min",
+    "log_volume_max",
+    "ring_brightness",
 )
 DIRECTION_FEATURES = ("d_child_pole", "d_child_align", "d_normal_align", "log_volume_ratio")
 
+
+# Bud-scar ring radii searched around a contact (um): the published scar areas of 4.2 to
+# 10.1 um^2 are rings of radius 1.2 to 1.8 um, and a scar is smaller on a smaller cell.
+RING_RADII_UM = (0.8, 1.1, 1.4, 1.7)
+RING_ANGLES = 24
 
 MOMENTS = ("count", "z", "y", "x", "zz", "zy", "zx", "yy", "yx", "xx")
 CONTACT_COLUMNS = (
@@ -103,8 +114,28 @@ def shapes_from_moments(sums: np.ndarray, voxel_um) -> pd.DataFrame:
 
 
 def cell_shapes(labels: np.ndarray, voxel_um: np.ndarray) -> pd.DataFrame:
-    """:func:`shapes_from_moments` of a whole label volume."""
-    return shapes_from_moments(moment_sums(labels, voxel_um, int(labels.max())), voxel_um)
+    """:func:`shapes_from_moments` of a whole label volume, with :func:`with_truncation`."""
+    n = int(labels.max())
+    shapes = shapes_from_moments(moment_sums(labels, voxel_um, n), voxel_um)
+    return with_truncation(shapes, bounding_boxes(labels, n), labels.shape)
+
+
+def bounding_boxes(labels: np.ndarray, n: int) -> np.ndarray:
+    """(n, 6) voxel bounding boxes (z0 y0 x0 z1 y1 x1, stop exclusive; zeros for an empty label)
+    of labels 1..n."""
+    box = np.zeros((n, 6), dtype=np.int64)
+    for k, sl in enumerate(ndimage.find_objects(labels, max_label=n)):
+        if sl is not None:
+            box[k] = [s.start for s in sl] + [s.stop for s in sl]
+    return box
+
+
+def with_truncation(shapes: pd.DataFrame, box: np.ndarray, shape) -> pd.DataFrame:
+    """Shapes with ``truncated``: whether the cell's bounding box ``box`` (from
+    :func:`bounding_boxes`) reaches a face of a stack of ``shape`` voxels, so the block cuts it."""
+    box = np.asarray(box)
+    cut = np.any(box[:, :3] == 0, axis=1) | np.any(box[:, 3:] == np.asarray(shape), axis=1)
+    return shapes.assign(truncated=cut & (box[:, 3] > 0))
 
 
 def contact_sums(
@@ -209,6 +240,53 @@ def contacts(
     return contacts_from_sums(contact_sums(labels, smooth, voxel_um, reach_um), wall_level)
 
 
+def ring_points(contact_table: pd.DataFrame, shapes: pd.DataFrame) -> np.ndarray:
+    """(n_contacts, k, 3) points (um) on circles of :data:`RING_RADII_UM` about every contact's
+    centroid, in the planes normal to either cell's long axis (a bud-scar ring encircles the neck
+    normal to the daughter's axis, and either cell may be the daughter)."""
+    s = shapes.set_index("label")
+    p = contact_table[["z_um", "y_um", "x_um"]].to_numpy(dtype=np.float64)
+    angle = np.linspace(0.0, 2.0 * np.pi, RING_ANGLES, endpoint=False)
+    radius = np.asarray(RING_RADII_UM)
+    parts = []
+    for who in ("a", "b"):
+        u = s.loc[contact_table[who].to_numpy(), ["axis_z", "axis_y", "axis_x"]].to_numpy()
+        t = np.where(
+            np.abs(u[:, :1]) < 0.9,
+            np.stack([np.zeros(len(u)), -u[:, 2], u[:, 1]], axis=1),
+            np.stack([u[:, 2], np.zeros(len(u)), -u[:, 0]], axis=1),
+        )
+        t /= np.linalg.norm(t, axis=1, keepdims=True)
+        w = np.cross(u, t)
+        circle = np.cos(angle)[None, :, None] * t[:, None, :] + np.sin(angle)[None, :, None] * w[:, None, :]
+        parts.append((radius[None, :, None, None] * circle[:, None, :, :]).reshape(len(p), -1, 3))
+    return p[:, None, :] + np.concatenate(parts, axis=1)
+
+
+def sample_smooth(smooth: np.ndarray, points_um: np.ndarray, voxel_um, offset=(0, 0, 0)) -> np.ndarray:
+    """Trilinear samples of ``smooth`` at ``points_um`` (..., 3); voxel (0, 0, 0) of ``smooth`` is
+    voxel ``offset`` of the stack, whose voxel i is centred at i * voxel_um."""
+    idx = points_um / np.asarray(voxel_um, dtype=np.float64) - np.asarray(offset, dtype=np.float64)
+    flat = idx.reshape(-1, 3).T
+    return ndimage.map_coordinates(smooth, flat, order=1, mode="nearest").reshape(points_um.shape[:-1])
+
+
+def ring_brightness(samples: np.ndarray, wall_level: float) -> np.ndarray:
+    """Brightest ring: the largest mean, over one circle of :func:`ring_points`, of the smoothed
+    intensity ``samples`` (n_contacts, k) over ``wall_level``."""
+    circles = samples.reshape(samples.shape[0], 2 * len(RING_RADII_UM), RING_ANGLES)
+    return circles.mean(axis=2).max(axis=1) / wall_level
+
+
+def with_ring_brightness(
+    contact_table: pd.DataFrame, shapes: pd.DataFrame, smooth: np.ndarray, voxel_um, wall_level: float
+) -> pd.DataFrame:
+    """Contacts with ``ring_brightness`` (:func:`ring_brightness`) from the whole smoothed
+    stack."""
+    samples = sample_smooth(smooth, ring_points(contact_table, shapes), voxel_um)
+    return contact_table.assign(ring_brightness=ring_brightness(samples, wall_level))
+
+
 def _pole(cell: pd.DataFrame, p: np.ndarray):
     """Axial offset of points p from each cell's centroid over its half-length (1 at a pole), and
     |cos| between its long axis and the direction to p."""
@@ -233,13 +311,15 @@ def _normal_align(mother: pd.DataFrame, child: pd.DataFrame, p: np.ndarray) -> n
 
 
 def pair_features(contact_table: pd.DataFrame, shapes: pd.DataFrame) -> pd.DataFrame:
-    """Contacts with :data:`PAIR_FEATURES` (symmetric in the two cells) and
-    :data:`DIRECTION_FEATURES` (differences "b as child" minus "a as child", so positive values
-    say a is the mother).
+    """Contacts (with ``ring_brightness``) with :data:`PAIR_FEATURES` (symmetric in the two
+    cells) and :data:`DIRECTION_FEATURES` (differences "b as child" minus "a as child", so
+    positive values say a is the mother).
 
     A daughter meets its mother at its own pole along its long axis (``child_pole`` near 1,
     ``child_align`` near 1) with its long axis along the mother's surface normal there
     (``normal_align``); ``pole_align`` is pole times align for either cell as the child.
+    ``truncated`` counts the two cells the block face cuts (their shapes are then unreliable),
+    ``log_volume_min`` and ``log_volume_max`` are the logs of the cell volumes (um^3).
     """
     s = shapes.set_index("label")
     a = s.loc[contact_table["a"].to_numpy()]
@@ -259,7 +339,10 @@ def pair_features(contact_table: pd.DataFrame, shapes: pd.DataFrame) -> pd.DataF
     out["d_normal_align"] = na_b - na_a
     out["d_child_pole"] = pole_b - pole_a
     out["d_child_align"] = align_b - align_a
-    out["log_volume_ratio"] = np.log(
-        np.maximum(b["volume_um3"].to_numpy(), 1e-9) / np.maximum(a["volume_um3"].to_numpy(), 1e-9)
-    )
+    log_va = np.log(np.maximum(a["volume_um3"].to_numpy(), 1e-9))
+    log_vb = np.log(np.maximum(b["volume_um3"].to_numpy(), 1e-9))
+    out["log_volume_ratio"] = log_vb - log_va
+    out["log_volume_min"] = np.minimum(log_va, log_vb)
+    out["log_volume_max"] = np.maximum(log_va, log_vb)
+    out["truncated"] = a["truncated"].to_numpy(dtype=np.int64) + b["truncated"].to_numpy(dtype=np.int64)
     return out

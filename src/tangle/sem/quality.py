@@ -1,6 +1,11 @@
 """Quality of a recovered stack against synthetic ground truth: cells (adapted Rand error,
 variation of information, AP at IoU 0.5), bonds (precision, recall), branch partition (adjusted
-Rand index over cells, share of true branches recovered exactly) and coordination numbers."""
+Rand index over cells, share of true branches recovered exactly) and coordination numbers.
+
+Bonds and the partition are scored over the cells a segmentation can recover: true cells with at
+least ``min_true_voxels`` voxels in the block (slivers at the block faces are left out, as for
+AP). The true branches are then the components of the intact visible bonds between such cells.
+"""
 
 from __future__ import annotations
 
@@ -8,6 +13,8 @@ import numpy as np
 import pandas as pd
 from scipy import sparse
 from skimage.metrics import adapted_rand_error, variation_of_information
+
+from tangle.sem.bonds import branches
 
 
 def overlap_matrix(truth: np.ndarray, pred: np.ndarray) -> sparse.csr_matrix:
@@ -80,15 +87,32 @@ def pair_truth(pairs: pd.DataFrame, match: pd.DataFrame, true_bonds: pd.DataFram
     return a_mother | b_mother, a_mother
 
 
-def bond_scores(pred_bonds: pd.DataFrame, match: pd.DataFrame, true_bonds: pd.DataFrame) -> dict:
-    """Undirected precision and recall of predicted bonds against intact true bonds."""
+def recoverable_bonds(true_cells: pd.DataFrame, true_bonds: pd.DataFrame, min_true_voxels: int):
+    """The intact true bonds between cells of at least ``min_true_voxels`` voxels, as (mother,
+    daughter) labels (cell index + 1)."""
+    big = set(true_cells.label[true_cells.voxels >= min_true_voxels])
+    intact = true_bonds[~true_bonds.broken.astype(bool)]
+    m, d = intact.mother.to_numpy() + 1, intact.daughter.to_numpy() + 1
+    keep = np.array([x in big and y in big for x, y in zip(m, d, strict=True)], dtype=bool)
+    return pd.DataFrame({"mother": m[keep], "daughter": d[keep]})
+
+
+def bond_scores(
+    pred_bonds: pd.DataFrame,
+    match: pd.DataFrame,
+    true_cells: pd.DataFrame,
+    true_bonds: pd.DataFrame,
+    min_true_voxels: int,
+) -> dict:
+    """Undirected precision and recall of predicted bonds against the intact true bonds between
+    recoverable cells (:func:`recoverable_bonds`)."""
     to_true = dict(zip(match.label, match.true_label, strict=True))
     pred = {
         frozenset((to_true.get(m, 0), to_true.get(c, 0)))
         for m, c in zip(pred_bonds.mother, pred_bonds.child, strict=True)
     }
-    intact = true_bonds[~true_bonds.broken.astype(bool)]
-    true = {frozenset((m + 1, d + 1)) for m, d in zip(intact.mother, intact.daughter, strict=True)}
+    intact = recoverable_bonds(true_cells, true_bonds, min_true_voxels)
+    true = {frozenset(p) for p in zip(intact.mother, intact.daughter, strict=True)}
     tp = len(pred & true)
     return {
         "bond_precision": tp / max(len(pred), 1),
@@ -116,16 +140,30 @@ def adjusted_rand_index(a: np.ndarray, b: np.ndarray) -> float:
     return 1.0 if top == 0 else (sum_ij - expected) / top
 
 
-def partition_scores(true_cells: pd.DataFrame, match: pd.DataFrame, pred_branch: np.ndarray) -> dict:
-    """Branch partition over true cells that a predicted cell recovers (IoU > 0.5): ARI, and the
-    share of true branches whose cells form exactly one predicted branch."""
+def partition_scores(
+    true_cells: pd.DataFrame,
+    true_bonds: pd.DataFrame,
+    match: pd.DataFrame,
+    pred_branch: np.ndarray,
+    min_true_voxels: int,
+) -> dict:
+    """Branch partition of the recoverable true cells (module docstring): ARI over those a
+    predicted cell recovers (IoU > 0.5), and the share of true branches whose cells are all
+    recovered and form exactly one predicted branch (its unmatched predicted cells aside)."""
+    big = true_cells[true_cells.voxels >= min_true_voxels]
+    intact = recoverable_bonds(true_cells, true_bonds, min_true_voxels)
+    n = int(true_cells.label.max()) if len(true_cells) else 0
+    component = branches(n, intact.rename(columns={"daughter": "child"}))
+    branch_of = dict(zip(big.label, component[big.label.to_numpy() - 1], strict=True))
     good = match[match.iou > 0.5]
     pred_of = dict(zip(good.true_label, pred_branch[good.label.to_numpy() - 1], strict=True))
-    tc = true_cells[true_cells.label.isin(pred_of.keys())]
-    t_branch = tc.branch.to_numpy()
+    pred_of = {lab: b for lab, b in pred_of.items() if lab in branch_of}
+    tc = big[big.label.isin(pred_of.keys())]
+    t_branch = np.array([branch_of[lab] for lab in tc.label])
     p_branch = np.array([pred_of[lab] for lab in tc.label])
     exact = 0
-    true_branches = true_cells.groupby("branch").label.apply(set)
+    true_branches = big.assign(branch=[branch_of[lab] for lab in big.label])
+    true_branches = true_branches.groupby("branch").label.apply(set)
     pred_groups: dict[int, set] = {}
     for lab, pb in pred_of.items():
         pred_groups.setdefault(int(pb), set()).add(int(lab))

@@ -115,13 +115,14 @@ def render_into(
     image_out,
     labels_out,
     slab_voxels: float = 3e7,
-) -> np.ndarray:
+) -> tuple[np.ndarray, np.ndarray]:
     """Render the grid of ``image_out`` (uint8) and ``labels_out`` (int32), numpy or Zarr arrays
     of one shape, in z-slabs of about ``slab_voxels`` voxels; the slices within the blur radius of
     a slab's edge are kept for the next slab, so every slice is rasterised once and peak memory is
     set by the slab. The pixels do not depend on the slab size (exactly so where
     ``origin + k * voxel`` is exact in floating point, as for dyadic voxel sizes). Returns the voxel
-    count of every label (cell index + 1, 0 = resin)."""
+    count of every label (cell index + 1, 0 = resin) and the label pairs that share a voxel face
+    (:func:`touching_pairs` of the whole grid)."""
     origin_um = np.asarray(origin_um, dtype=np.float64)
     voxel_um = np.asarray(voxel_um, dtype=np.float64)
     shape = tuple(int(s) for s in image_out.shape)
@@ -138,6 +139,8 @@ def render_into(
     plane = (0, shape[1], shape[2])
     kept_image, kept_labels = np.empty(plane, np.float32), np.empty(plane, np.int32)
     kept = 0  # kept_* hold the unblurred slices [kept, kept + len)
+    touching = [np.empty((0, 2), dtype=np.int64)]
+    last = np.empty((0, *plane[1:]), np.int32)  # the slice before the slab, for faces across it
     for z0 in range(0, shape[0], slab):
         z1 = min(z0 + slab, shape[0])
         h0, h1 = max(z0 - halo, 0), min(z1 + halo, shape[0])
@@ -159,4 +162,20 @@ def render_into(
         image_out[z0:z1] = np.clip(np.rint(core * 230.0 + 10.0), 0, 255).astype(np.uint8)
         labels_out[z0:z1] = labels[z0 - h0 : z1 - h0]
         counts += np.bincount(labels[z0 - h0 : z1 - h0].ravel(), minlength=cells.n + 1)
-    return counts
+        touching.append(touching_pairs(np.concatenate([last, labels[z0 - h0 : z1 - h0]])))
+        last = labels[z1 - h0 - 1 : z1 - h0]
+    return counts, np.unique(np.concatenate(touching), axis=0)
+
+
+def touching_pairs(labels: np.ndarray) -> np.ndarray:
+    """Distinct label pairs (a < b, both nonzero) that share a voxel face, as an (m, 2) array."""
+    found = [np.empty((0, 2), dtype=np.int64)]
+    for ax in range(labels.ndim):
+        a = np.moveaxis(labels, ax, 0)[:-1].ravel()
+        b = np.moveaxis(labels, ax, 0)[1:].ravel()
+        m = (a != b) & (a > 0) & (b > 0)
+        if m.any():
+            lo = np.minimum(a[m], b[m]).astype(np.int64)
+            hi = np.maximum(a[m], b[m]).astype(np.int64)
+            found.append(np.unique(np.stack([lo, hi], axis=1), axis=0))
+    return np.unique(np.concatenate(found), axis=0)

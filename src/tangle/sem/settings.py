@@ -29,7 +29,7 @@ class SemSettings:
     packing: float = 0.38
     branch_cells: float = 20.0
     cells_per_cluster: float = 150.0
-    calibration_stacks: int = 2
+    calibration_stacks: int = 4
     calibration_side_um: float = 48.0
     quality_stacks: int = 10
     accuracy_voxel_um: tuple[float, ...] = (0.25, 0.5, 0.75)

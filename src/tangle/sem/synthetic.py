@@ -3,8 +3,9 @@
 Clusters grow by budding (:mod:`tangle.sem.cluster`) in the block plus a margin of one cell length,
 until the cells fill ``packing`` of that volume; bonds break into branches of about
 ``branch_cells`` cells; the block is rendered (:mod:`tangle.sem.render`). Ground truth is what the
-block can show: cells with at least one voxel inside, bonds whose bud site lies inside, and branches
-as components of the intact visible bonds.
+block can show: cells with at least one voxel inside, intact bonds whose two cells share a voxel
+face inside (the neck is in the block), broken bonds whose bud site lies inside, and branches as
+components of the intact visible bonds.
 """
 
 from __future__ import annotations
@@ -119,7 +120,7 @@ def _generate(params, seed, replicate, scene, image, labels, slab_voxels=None) -
     cells, gaps = grow_block(params, seed, replicate, scene)
     voxel = np.asarray(params.voxel_um, dtype=np.float64)
     shape = params.shape
-    counts = render_into(
+    counts, touching = render_into(
         cells,
         gaps,
         0.5 * voxel,
@@ -135,7 +136,11 @@ def _generate(params, seed, replicate, scene, image, labels, slab_voxels=None) -
     site_in = np.all((cells.site >= 0) & (cells.site < extent), axis=1)
     has_mother = cells.mother >= 0
     mother_visible = np.where(has_mother, visible[np.maximum(cells.mother, 0)], False)
-    bond_visible = has_mother & visible & mother_visible & site_in
+    child = np.arange(cells.n)
+    lo = np.minimum(cells.mother, child) + 1
+    hi = np.maximum(cells.mother, child) + 1
+    touches = np.isin(lo * (cells.n + 1) + hi, touching[:, 0] * (cells.n + 1) + touching[:, 1])
+    bond_visible = has_mother & visible & mother_visible & np.where(cells.broken, site_in, touches)
     intact = np.flatnonzero(bond_visible & ~cells.broken)
     branch_all = branches(cells.n, pd.DataFrame({"mother": cells.mother[intact] + 1, "child": intact + 1}))
     idx = np.flatnonzero(visible)
