@@ -17,7 +17,6 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy import ndimage
 
 from tangle.sem.analysis import StackAnalysis, with_coordination
 from tangle.sem.blocks import core_blocks, segment_blockwise, with_halo
@@ -29,6 +28,7 @@ from tangle.sem.branches import (
 from tangle.sem.chain import ChainParams, ChainResult
 from tangle.sem.contacts import (
     RING_RADII_UM,
+    bounding_boxes,
     contact_sums,
     contacts_from_sums,
     moment_sums,
@@ -88,13 +88,10 @@ def scan_labels(
         local = tuple(slice(c.start - o, c.stop - o) for c, o in zip(core, offset, strict=True))
         moments += moment_sums(lab, voxel, n_cells, offset, local)
         start = np.array([c.start for c in core])
-        for k, sl in enumerate(ndimage.find_objects(lab[local], max_label=n_cells)):
-            if sl is None:
-                continue
-            lo = start + [s.start for s in sl]
-            hi = start + [s.stop for s in sl]
-            box[k, :3] = np.minimum(box[k, :3], lo)
-            box[k, 3:] = np.maximum(box[k, 3:], hi)
+        found = bounding_boxes(lab[local], n_cells)
+        here = found[:, 3] > 0
+        box[here, :3] = np.minimum(box[here, :3], found[here, :3] + start)
+        box[here, 3:] = np.maximum(box[here, 3:], found[here, 3:] + start)
         wide = with_halo(region, blur, shape)
         smooth = normalise(image[wide], voxel, smooth_um, gains[wide[0]])
         inner = tuple(slice(r.start - w.start, r.stop - w.start) for r, w in zip(region, wide, strict=True))

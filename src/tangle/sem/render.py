@@ -164,18 +164,22 @@ def render_into(
         counts += np.bincount(labels[z0 - h0 : z1 - h0].ravel(), minlength=cells.n + 1)
         touching.append(touching_pairs(np.concatenate([last, labels[z0 - h0 : z1 - h0]])))
         last = labels[z1 - h0 - 1 : z1 - h0]
-    return counts, np.unique(np.concatenate(touching), axis=0)
+    touching = np.concatenate(touching)
+    k = np.int64(cells.n) + 1
+    found = np.unique(touching[:, 0] * k + touching[:, 1])
+    return counts, np.stack([found // k, found % k], axis=1)
 
 
 def touching_pairs(labels: np.ndarray) -> np.ndarray:
     """Distinct label pairs (a < b, both nonzero) that share a voxel face, as an (m, 2) array."""
-    found = [np.empty((0, 2), dtype=np.int64)]
+    k = np.int64(labels.max()) + 1 if labels.size else np.int64(1)
+    codes = [np.empty(0, dtype=np.int64)]
     for ax in range(labels.ndim):
         a = np.moveaxis(labels, ax, 0)[:-1].ravel()
         b = np.moveaxis(labels, ax, 0)[1:].ravel()
         m = (a != b) & (a > 0) & (b > 0)
-        if m.any():
-            lo = np.minimum(a[m], b[m]).astype(np.int64)
-            hi = np.maximum(a[m], b[m]).astype(np.int64)
-            found.append(np.unique(np.stack([lo, hi], axis=1), axis=0))
-    return np.unique(np.concatenate(found), axis=0)
+        lo = np.minimum(a[m], b[m]).astype(np.int64)
+        hi = np.maximum(a[m], b[m]).astype(np.int64)
+        codes.append(np.unique(lo * k + hi))
+    found = np.unique(np.concatenate(codes))
+    return np.stack([found // k, found % k], axis=1)
