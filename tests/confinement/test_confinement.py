@@ -124,3 +124,25 @@ def test_paper_rows_use_known_keys_and_check_free_diffusion():
     assert rows["fig2_sixteen_neighbours"].verdict == "agrees"
     assert rows["fig2c_three_no_contact"].value == 0 and rows["fig2c_two_no_contact"].value == 250
     assert rows["fig2e_pearson"].value > 0.9
+
+
+def test_msd_panel_drops_round_off_and_names_a_branch_that_never_moved():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from tangle.figures.confinement import MSD_FLOOR_CELL_LENGTHS2, msd_curves
+
+    lags = np.arange(5)
+    msd = pd.concat([
+        pd.DataFrame({"scene": "free", "lag_steps": lags, "msd_cell_lengths2": 1e-3 * lags}),
+        pd.DataFrame({"scene": "all", "lag_steps": lags, "msd_cell_lengths2": 1e-14 * lags}),
+    ])
+    fig, ax = plt.subplots()
+    msd_curves(ax, msd)
+    drawn = [line for line in ax.get_lines() if len(line.get_xdata())]
+    assert len(drawn) == 1 and np.all(drawn[0].get_ydata() > MSD_FLOOR_CELL_LENGTHS2)
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any("never moved" in t for t in labels) and len(labels) == 2
+    plt.close(fig)

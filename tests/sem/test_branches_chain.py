@@ -6,7 +6,7 @@ import pytest
 import trimesh
 
 from tangle.geometry.bodies import Body
-from tangle.sem.analysis import coordination_summary, entangled_selection, evaluate
+from tangle.sem.analysis import coordination_summary, entangled_selection, evaluate, select_entangled
 from tangle.sem.bonds import branches
 from tangle.sem.branches import (
     BranchGeometryParams,
@@ -104,3 +104,21 @@ def test_chain_beats_trivial_partitions(toy_stack, toy_training):
     # the same inputs give the same result
     again = run_chain(toy_stack.image, toy_stack.voxel_um, model, params)
     np.testing.assert_array_equal(again.branch_labels, result.branch_labels)
+
+
+def test_figure_branches_are_entangled_and_of_typical_size():
+    """Mutual hull penetration decides who may be chosen; among those, sizes near the median win,
+    so the 80-cell branch (a merge of several) is passed over."""
+    cells = np.array([80, 20, 20, 23, 5, 18])
+    p = np.zeros((6, 6), dtype=bool)
+    for a, b in ((0, 1), (0, 2), (1, 2), (2, 3), (1, 3), (4, 5)):
+        p[a, b] = p[b, a] = True
+    p[0, 3] = True  # one way only: not mutual
+    rows = select_entangled(p, cells)
+    assert {rows[0][0], rows[1][0]} == {1, 2}
+    assert rows[2] == (3, "third")  # enters and is entered by both 1 and 2; 0 is larger
+    # without a branch mutual with both, the third is the target's mutual neighbour nearest the median
+    q = p.copy()
+    q[3, :] = q[:, 3] = False
+    rows = select_entangled(q, cells)
+    assert {rows[0][0], rows[1][0]} == {1, 2} and rows[2] == (0, "third")

@@ -36,12 +36,23 @@ def drag_cdf(ax, contacts: pd.DataFrame, example: pd.DataFrame, inset: bool = Tr
         ins.set_title("one drag run", fontsize=6)
 
 
+# MSDs below (1e-4 cell lengths)^2, about a nanometre, are round-off of a branch that never moved
+MSD_FLOOR_CELL_LENGTHS2 = 1e-8
+
+
 def msd_curves(ax, msd: pd.DataFrame) -> None:
-    """MSD against lag for every scene, log-log, with the free-diffusion line."""
+    """MSD against lag for every scene, log-log, with the free-diffusion line; a scene whose MSD
+    never rises above :data:`MSD_FLOOR_CELL_LENGTHS2` is named in the legend as never moving."""
     for scene, curve in msd.groupby("scene", sort=False):
-        c = curve[curve["lag_steps"] > 0]
+        c = curve[(curve["lag_steps"] > 0) & (curve["msd_cell_lengths2"] > MSD_FLOOR_CELL_LENGTHS2)]
+        label = SCENE_LABELS.get(scene, scene)
+        if c.empty:
+            ax.plot([], [], color=SCENE_SHADES.get(scene, "C0"), label=f"{label} (never moved)")
+            continue
         ax.loglog(c["lag_steps"], c["msd_cell_lengths2"], color=SCENE_SHADES.get(scene, "C0"),
-                  label=SCENE_LABELS.get(scene, scene))
+                  label=label)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
     ax.set_xlabel("lag (Monte Carlo steps)")
     ax.set_ylabel("MSD (cell lengths$^2$)")
     ax.legend(loc="upper left")

@@ -71,27 +71,31 @@ def true_branch_analysis(stack: SyntheticStack, geometry: BranchGeometryParams):
 
 
 def entangled_selection(geoms: list[BranchGeometry], tol_um: float) -> pd.DataFrame:
-    """The branches of Figure 2b: a target and a partner entering each other's hulls (the pair with
-    most cells), and a third entering the hull of, and being entered by, both where one exists
-    (else by the target). Columns ``branch``, ``role`` (target, partner, third)."""
-    p = penetration_matrix(geoms, tol_um)
-    mutual = p & p.T
-    cells = np.array([g.cells for g in geoms])
+    """The branches of Figure 2b (:func:`select_entangled` over the branches' hull penetrations).
+    Columns ``branch``, ``role`` (target, partner, third)."""
+    chosen = select_entangled(penetration_matrix(geoms, tol_um), np.array([g.cells for g in geoms]))
+    return pd.DataFrame([(geoms[k].branch, role) for k, role in chosen], columns=["branch", "role"])
+
+
+def select_entangled(penetrates: np.ndarray, cells: np.ndarray) -> list[tuple[int, str]]:
+    """Indices and roles of Figure 2b's branches: a target and a partner that enter each other's
+    hulls, and a third that enters, and is entered by, both where one exists (else the target).
+    Among the candidates the branches closest in size to the median branch are taken (the
+    paper's entangled branches were of typical size, about 20 cells), so a branch merged by a
+    wrong bond is not preferred for being large."""
+    mutual = penetrates & penetrates.T
     if not mutual.any():
         raise ValueError("no two branches enter each other's convex hulls: nothing to render")
-    score = np.where(mutual, cells[:, None] + cells[None, :], -1)
+    off = np.abs(cells - np.median(cells)).astype(np.float64)
+    score = np.where(mutual, -(off[:, None] + off[None, :]), -np.inf)
     i, j = np.unravel_index(int(np.argmax(score)), score.shape)
-    rows = [(geoms[i].branch, "target"), (geoms[j].branch, "partner")]
-    both = mutual[i] & mutual[j]
-    either = mutual[i].copy()
-    for cand in (both, either):
-        cand = cand.copy()
+    rows = [(int(i), "target"), (int(j), "partner")]
+    for cand in (mutual[i] & mutual[j], mutual[i].copy()):
         cand[[i, j]] = False
         if cand.any():
-            k = int(np.argmax(np.where(cand, cells, -1)))
-            rows.append((geoms[k].branch, "third"))
+            rows.append((int(np.argmin(np.where(cand, off, np.inf))), "third"))
             break
-    return pd.DataFrame(rows, columns=["branch", "role"])
+    return rows
 
 
 def coordination_summary(z: np.ndarray) -> dict:
