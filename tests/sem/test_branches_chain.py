@@ -57,7 +57,7 @@ def test_coordination_counts_hull_penetration():
     assert all(g.mesh.is_watertight for g in geoms)
     assert geoms[0].hull.volume > geoms[0].mesh.volume * 1.5
     with pytest.raises(ValueError, match="each other's convex hulls"):
-        entangled_selection(geoms, 0.25)
+        entangled_selection(geoms, 0.25, 20.0)
 
 
 def test_meshes_are_written_in_xyz_order(tmp_path):
@@ -107,18 +107,20 @@ def test_chain_beats_trivial_partitions(toy_stack, toy_training):
 
 
 def test_figure_branches_are_entangled_and_of_typical_size():
-    """Mutual hull penetration decides who may be chosen; among those, sizes near the median win,
-    so the 80-cell branch (a merge of several) is passed over."""
+    """Mutual hull penetration decides who may be chosen; among those, sizes near the asked size
+    (20 cells) win, so the 80-cell branch (a merge of several) is passed over."""
     cells = np.array([80, 20, 20, 23, 5, 18])
     p = np.zeros((6, 6), dtype=bool)
     for a, b in ((0, 1), (0, 2), (1, 2), (2, 3), (1, 3), (4, 5)):
         p[a, b] = p[b, a] = True
     p[0, 3] = True  # one way only: not mutual
-    rows = select_entangled(p, cells)
+    rows = select_entangled(p, cells, 20.0)
     assert {rows[0][0], rows[1][0]} == {1, 2}
     assert rows[2] == (3, "third")  # enters and is entered by both 1 and 2; 0 is larger
     # without a branch mutual with both, the third is the target's mutual neighbour nearest the median
     q = p.copy()
     q[3, :] = q[:, 3] = False
-    rows = select_entangled(q, cells)
+    rows = select_entangled(q, cells, 20.0)
     assert {rows[0][0], rows[1][0]} == {1, 2} and rows[2] == (0, "third")
+    # asked for large branches, the merge is the target's partner
+    assert 0 in {r for r, _ in select_entangled(p, cells, 80.0)[:2]}

@@ -138,6 +138,12 @@ properties:
     maximum: 10000
     default: 5
     description: smallest branch (cells) given geometry and a coordination number
+  figure_branch_cells:
+    type: number
+    minimum: 1
+    maximum: 10000
+    default: 20
+    description: Figure 2b-e use the mutually entangled branches closest to this size (cells; the paper's had about 20)
   max_in_memory_voxels:
     type: number
     minimum: 0

@@ -70,23 +70,24 @@ def true_branch_analysis(stack: SyntheticStack, geometry: BranchGeometryParams):
     return geoms, coordination(geoms, geometry.penetration_tol_um)
 
 
-def entangled_selection(geoms: list[BranchGeometry], tol_um: float) -> pd.DataFrame:
+def entangled_selection(geoms: list[BranchGeometry], tol_um: float, size_cells: float) -> pd.DataFrame:
     """The branches of Figure 2b (:func:`select_entangled` over the branches' hull penetrations).
     Columns ``branch``, ``role`` (target, partner, third)."""
-    chosen = select_entangled(penetration_matrix(geoms, tol_um), np.array([g.cells for g in geoms]))
+    cells = np.array([g.cells for g in geoms])
+    chosen = select_entangled(penetration_matrix(geoms, tol_um), cells, size_cells)
     return pd.DataFrame([(geoms[k].branch, role) for k, role in chosen], columns=["branch", "role"])
 
 
-def select_entangled(penetrates: np.ndarray, cells: np.ndarray) -> list[tuple[int, str]]:
+def select_entangled(penetrates: np.ndarray, cells: np.ndarray, size_cells: float) -> list[tuple[int, str]]:
     """Indices and roles of Figure 2b's branches: a target and a partner that enter each other's
     hulls, and a third that enters, and is entered by, both where one exists (else the target).
-    Among the candidates the branches closest in size to the median branch are taken (the
-    paper's entangled branches were of typical size, about 20 cells), so a branch merged by a
-    wrong bond is not preferred for being large."""
+    Among the candidates the branches closest to ``size_cells`` cells are taken (the paper's
+    entangled branches had about 20), so a branch merged by wrong bonds is not preferred for
+    being large."""
     mutual = penetrates & penetrates.T
     if not mutual.any():
         raise ValueError("no two branches enter each other's convex hulls: nothing to render")
-    off = np.abs(cells - np.median(cells)).astype(np.float64)
+    off = np.abs(cells - size_cells).astype(np.float64)
     score = np.where(mutual, -(off[:, None] + off[None, :]), -np.inf)
     i, j = np.unravel_index(int(np.argmax(score)), score.shape)
     rows = [(int(i), "target"), (int(j), "partner")]

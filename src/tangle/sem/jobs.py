@@ -85,7 +85,7 @@ def branches_step(settings: SemSettings, seed: int, stack: Stack, model: BondMod
     res = found.chain
     cells = res.shapes.assign(branch=res.branch)
     coordination = found.table[["branch", "cells", "z"]]
-    selection = entangled_selection(found.geoms, settings.penetration_tol_um)
+    selection = entangled_selection(found.geoms, settings.penetration_tol_um, settings.figure_branch_cells)
     selection["mesh"] = [f"branch_{b:04d}.ply" for b in selection.branch]
     return cells, res.bonds, found.table, coordination, selection
 

@@ -43,6 +43,7 @@ class SemSettings:
     alpha_um: float = 3.0
     penetration_tol_um: float = 0.25
     min_branch_cells: int = 5
+    figure_branch_cells: float = 20.0
     max_in_memory_voxels: float = 2.7e8
 
     def __post_init__(self):
@@ -50,6 +51,8 @@ class SemSettings:
             raise ValueError(f"max_in_memory_voxels={self.max_in_memory_voxels} must be >= 0 voxels")
         if len(self.voxel_um) not in (0, 1, 3):
             raise ValueError(f"voxel_um={self.voxel_um} must have 0, 1 or 3 entries (um)")
+        if not 1 <= self.figure_branch_cells <= 1e4:
+            raise ValueError(f"figure_branch_cells={self.figure_branch_cells} must be in [1, 10000] cells")
         if not self.accuracy_voxel_um:
             raise ValueError("accuracy_voxel_um must list at least one voxel size (um)")
         # the parameter objects validate their own ranges
