@@ -30,7 +30,7 @@ from tangle.sem.branches import (
     coordination,
 )
 from tangle.sem.chain import ChainParams, calibrate
-from tangle.sem.contacts import cell_shapes, contacts, pair_features
+from tangle.sem.contacts import cell_shapes, contacts, pair_features, with_ring_brightness
 from tangle.sem.segment import SegmentParams, segment_cells
 from tangle.sem.stack_io import create_zarr, read_stack
 from tangle.sem.synthetic import SyntheticParams, generate, generate_zarr
@@ -134,9 +134,12 @@ def bench_stages(lines, voxel_um: float, model):
         seg = segment_cells(stack.image, stack.voxel_um, SegmentParams())
     rows.append(("cells (normalise, thresholds, watershed)", p))
     with Peak() as p:
-        shapes = cell_shapes(seg.labels, np.array(stack.voxel_um))
-        pairs = pair_features(contacts(seg.labels, seg.smooth, seg.high, np.array(stack.voxel_um)), shapes)
-    rows.append(("contacts and features", p))
+        voxel = np.array(stack.voxel_um)
+        shapes = cell_shapes(seg.labels, voxel)
+        table = contacts(seg.labels, seg.smooth, seg.high, voxel)
+        table = with_ring_brightness(table, shapes, seg.smooth, voxel, seg.high)
+        pairs = pair_features(table, shapes)
+    rows.append(("contacts, bud-scar rings and features", p))
     with Peak() as p:
         bonds = optimal_bonds(model.edge_weights(pairs))
         branch = branches(len(shapes), bonds)
