@@ -13,9 +13,9 @@ default-resources:
   slurm_partition: "your_partition"
   mem_mb: 2000
   runtime: 60
-# Stacks larger than memory (sem.max_in_memory_voxels) take longer than the rule's 60 min: a
-# 1024^3 stack spent about 75 min on cells and 17 min on contacts on one loaded core. Raise the
-# limit here, not in the rule:
+# Stacks larger than memory (sem.max_in_memory_voxels) take longer than the rule's 60 min: the
+# chain on one synthetic 1024^3 stack took 69 min on one core (46 cells, 8 contacts, 15 branch
+# geometry) with a peak of 3.8 GB (benchmarks/results/sem.md). Raise the limit here, not in the rule:
 # set-resources:
 #   sem_branches:
 #     runtime: 240
