@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -39,3 +40,14 @@ def snakemake(workdir: Path, *args: str, check: bool = True, timeout: float = 15
             f"\n--- stderr\n{proc.stderr[-6000:]}"
         )
     return proc
+
+
+def planned_jobs(workdir: Path, *args: str, env=None) -> dict[str, int]:
+    """Rule -> job count of a dry run with ``args`` (Snakemake's "Job stats" table); {} when
+    there is nothing to do."""
+    proc = snakemake(workdir, "-n", *args, env=env)
+    text = proc.stdout + proc.stderr
+    if "Nothing to be done" in text:
+        return {}
+    table = text.split("Job stats:", 1)[1].split("total", 1)[0]
+    return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)\s*$", table, re.M)}

@@ -60,14 +60,34 @@ class Run:
             time.sleep(0.2)
         raise AssertionError(f"no job running {script_part} after {timeout} s")
 
-    def wait_for_log(self, log: str, text: str, timeout: float = 300) -> None:
+    def wait_for_log(self, log: str, text: str, timeout: float = 300) -> str:
+        """Wait until ``log`` (relative to the workdir) contains ``text``; return the log."""
         path = self.workdir / log
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
-            if path.is_file() and text in path.read_text(errors="ignore"):
-                return
-            time.sleep(0.2)
+            if path.is_file() and text in (got := path.read_text(errors="ignore")):
+                return got
+            time.sleep(0.01)
         raise AssertionError(f"{log} never said {text!r}")
+
+    def pause_job(self, script_part: str, log: str, text: str) -> int:
+        """Stop (SIGSTOP) the job running ``script_part`` as soon as its log says ``text``, and
+        check it had not finished by then; return its pid. The signal sent next reaches a job
+        that is certainly mid-run, however loaded the machine."""
+        pid = self.job_pid(script_part)
+        self.wait_for_log(log, text)
+        os.kill(pid, signal.SIGSTOP)
+        got = (self.workdir / log).read_text(errors="ignore")
+        assert "done in" not in got, f"the job finished before it could be interrupted:\n{got}"
+        return pid
+
+    def interrupt_job(self, script_part: str, log: str, text: str, sig: int) -> int:
+        """Send ``sig`` to the job running ``script_part`` while its log's last news is ``text``."""
+        pid = self.pause_job(script_part, log, text)
+        os.kill(pid, sig)
+        if sig != signal.SIGKILL:
+            os.kill(pid, signal.SIGCONT)
+        return pid
 
     def signal(self, sig: int) -> None:
         os.kill(self.proc.pid, sig)

@@ -36,22 +36,23 @@ def reference(tmp_path_factory) -> bytes:
     return (workdir / TARGET).read_bytes()
 
 
+JOB = ("meanfield_scans", "results/logs/meanfield_scans.log", "rule meanfield_scans")
+
+
 def stop_job(run, sig) -> None:
-    pid = run.job_pid("meanfield_scans")
-    run.wait_for_log("results/logs/meanfield_scans.log", "rule meanfield_scans")
-    os.kill(pid, sig)
+    run.interrupt_job(*JOB, sig)
 
 
 def ctrl_c_snakemake(run, sig) -> None:
-    run.job_pid("meanfield_scans")
-    run.wait_for_log("results/logs/meanfield_scans.log", "rule meanfield_scans")
-    os.killpg(run.proc.pid, signal.SIGINT)
+    job = run.pause_job(*JOB)
+    os.killpg(run.proc.pid, signal.SIGINT)  # the job is in Snakemake's process group
+    os.kill(job, signal.SIGCONT)
 
 
 def kill_snakemake(run, sig) -> None:
-    job = run.job_pid("meanfield_scans")
-    run.wait_for_log("results/logs/meanfield_scans.log", "rule meanfield_scans")
+    job = run.pause_job(*JOB)
     run.signal(signal.SIGKILL)
+    os.kill(job, signal.SIGCONT)
     deadline = time.monotonic() + 600  # the orphaned job runs on, as it would for a user
     while time.monotonic() < deadline and os.path.exists(f"/proc/{job}"):
         time.sleep(0.5)

@@ -3,13 +3,12 @@ sem_branches targets, provenance on every output, exact reruns, the same rules o
 stack through the blockwise path, and a stack with a single branch."""
 
 import json
-import re
 
 import numpy as np
 import pandas as pd
 import pytest
 import trimesh
-from workflow_helpers import copy_workflow, snakemake
+from workflow_helpers import copy_workflow, planned_jobs, snakemake
 
 from tangle import io
 from tangle.sem import BondModel, read_stack, select_figure_branches, write_tiff
@@ -21,15 +20,6 @@ pytestmark = [pytest.mark.workflow, pytest.mark.xdist_group("smoke_run")]
 TARGETS = ("sem_cells", "sem_branches", "results/paper_rows/sem.csv", "results/sem/quality.csv",
            "results/accuracy/sem.csv")
 SMOKE = ("--cores", "2", "--configfile", "config/smoke.yaml")
-
-
-def dry_run_jobs(workdir, *args) -> dict[str, int]:
-    """The jobs a dry run would run: rule -> count."""
-    out = snakemake(workdir, *args, "-n").stdout
-    if "Nothing to be done" in out:
-        return {}
-    stats = out.split("Job stats:", 1)[1].split("total", 1)[0]
-    return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", stats, re.MULTILINE)}
 
 
 @pytest.fixture
@@ -145,20 +135,20 @@ def test_every_sem_output_has_provenance_and_no_wall_time_column(sem_run):
 
 def test_a_key_reruns_exactly_the_steps_that_read_it(sem_run):
     (sem_run / "geometry.yaml").write_text("sem:\n  penetration_tol_um: 0.3\n")
-    assert dry_run_jobs(sem_run, *TARGETS, *SMOKE, "geometry.yaml") == {
+    assert planned_jobs(sem_run, *TARGETS, *SMOKE, "geometry.yaml") == {
         "sem_branches": 1, "sem_paper_rows": 1, "sem_quality_stack": 2, "sem_quality": 1, "sem_accuracy": 1}
     (sem_run / "input.yaml").write_text("sem:\n  max_in_memory_voxels: 1.0e+12\n")
-    assert dry_run_jobs(sem_run, "sem_cells", "sem_branches", *SMOKE, "input.yaml") == {
+    assert planned_jobs(sem_run, "sem_cells", "sem_branches", *SMOKE, "input.yaml") == {
         "sem_cells": 1, "sem_branches": 1}
     # the input's look: its segmentation, and the calibration stacks' (segmented as the input is),
     # whose model the synthetic input's quality stacks share
     (sem_run / "look.yaml").write_text("sem:\n  appearance: bright_walls\n  resin: dark\n")
-    assert dry_run_jobs(sem_run, *TARGETS, *SMOKE, "look.yaml") == {
+    assert planned_jobs(sem_run, *TARGETS, *SMOKE, "look.yaml") == {
         "sem_cells": 1, "sem_calibrate": 1, "sem_branches": 1, "sem_paper_rows": 1, "sem_quality_stack": 2,
         "sem_quality": 1}
     (sem_run / "study.yaml").write_text("sem:\n  accuracy_appearances: [filled on dark resin]\n")
-    assert dry_run_jobs(sem_run, *TARGETS, *SMOKE, "study.yaml") == {"sem_accuracy": 1}
-    assert dry_run_jobs(sem_run, *TARGETS, *SMOKE) == {}
+    assert planned_jobs(sem_run, *TARGETS, *SMOKE, "study.yaml") == {"sem_accuracy": 1}
+    assert planned_jobs(sem_run, *TARGETS, *SMOKE) == {}
 
 
 def test_same_rules_run_on_a_user_tiff_and_a_one_branch_stack(sem_run, tmp_path):
@@ -184,13 +174,13 @@ def test_same_rules_run_on_a_user_tiff_and_a_one_branch_stack(sem_run, tmp_path)
     # synthetic look) get a model of their own
     assert set(io.read_provenance(work / "results/sem/bond_model.pkl")["inputs"]) == {
         "user_stack.tif", "results/sem/labels.zarr"}
-    assert dry_run_jobs(work, "results/sem/quality.csv", *SMOKE, "user.yaml") == {
+    assert planned_jobs(work, "results/sem/quality.csv", *SMOKE, "user.yaml") == {
         "sem_quality_calibrate": 1, "sem_quality_stack": 2, "sem_quality": 1}
 
     largest = sorted(pd.read_csv(work / "results/sem/branches.csv").cells)[-2:]
     assert largest[0] < largest[1]
     (work / "one.yaml").write_text(f"sem:\n  min_branch_cells: {largest[1]}\n")
-    rerun = dry_run_jobs(work, *targets, *SMOKE, "user.yaml", "one.yaml")
+    rerun = planned_jobs(work, *targets, *SMOKE, "user.yaml", "one.yaml")
     assert rerun == {"sem_branches": 1, "sem_paper_rows": 1}
     snakemake(work, *targets, *SMOKE, "user.yaml", "one.yaml")
     r = work / "results"

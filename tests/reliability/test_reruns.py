@@ -4,11 +4,10 @@ reruns exactly the jobs that read it (and what depends on their outputs), nothin
 from __future__ import annotations
 
 import os
-import re
 import shutil
 
 import pytest
-from workflow_helpers import REPO, copy_workflow, snakemake
+from workflow_helpers import REPO, copy_workflow, planned_jobs
 
 pytestmark = pytest.mark.workflow
 
@@ -16,13 +15,8 @@ SMOKE = ("--cores", "2", "--configfile", "config/smoke.yaml")
 
 
 def planned(workdir, *extra: str, env=None) -> dict[str, int]:
-    """Rule -> job count of a dry run (Snakemake's "Job stats" table); {} when nothing is to do."""
-    proc = snakemake(workdir, "-n", *SMOKE, *extra, env=env)
-    text = proc.stdout + proc.stderr
-    if "Nothing to be done" in text:
-        return {}
-    table = text.split("Job stats:", 1)[1].split("total", 1)[0]
-    return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)\s*$", table, re.M)}
+    """The jobs a smoke-config dry run with ``extra`` would run."""
+    return planned_jobs(workdir, *SMOKE, *extra, env=env)
 
 
 def override(workdir, name: str, text: str) -> str:
