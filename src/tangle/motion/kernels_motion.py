@@ -141,19 +141,41 @@ def drag_overlaps(rot, t0, directions, distances, ov):
 
 
 @njit(cache=True)
+def step_towards(rot, t, com_body, target, step):
+    """One push step of the pose (rot, t): the translation ``step`` closer to ``target`` and
+    whether the centre is already within one step of it (then the translation is ``t``)."""
+    c = rot @ com_body + t
+    d = target - c
+    dist = np.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
+    if dist <= step:
+        return t, True
+    return t + d * (step / dist), False
+
+
+@njit(cache=True)
+def anneal_accepts(dv, u, temperature, counts):
+    """The annealed kick rule: accept a kick that changes the overlap by ``dv`` if it does not
+    grow it, else if ``u < exp(-dv / temperature)``; counts = [accepted, uphill, uphill accepted]
+    updated in place."""
+    if dv > 0.0:
+        counts[1] += 1
+    if dv <= 0.0 or u < np.exp(-dv / temperature):
+        if dv > 0.0:
+            counts[2] += 1
+        counts[0] += 1
+        return True
+    return False
+
+
+@njit(cache=True)
 def push(q, t, com_body, target, step, max_steps, coll):
     """Translate towards ``target`` in steps until the next step would collide or the centre is
     within one step of it; returns the translation."""
     rot = quat_to_matrix(q)
     t = t.copy()
     for _ in range(max_steps):
-        c = rot @ com_body + t
-        d = target - c
-        dist = np.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
-        if dist <= step:
-            break
-        t_try = t + d * (step / dist)
-        if collides(rot, t_try, coll):
+        t_try, arrived = step_towards(rot, t, com_body, target, step)
+        if arrived or collides(rot, t_try, coll):
             break
         t = t_try
     return t
@@ -168,16 +190,10 @@ def _jiggle_cycle(q, t, v, com_body, kicks, m, translations, axes, angle_rad, un
         c = _com(q, t, com_body)
         q_new, t_new = propose(q, t, c, axes[m], angle_rad, translations[m])
         v_new = estimate(quat_to_matrix(q_new), t_new, ov)
-        dv = v_new - v
-        if dv > 0.0:
-            counts[1] += 1
-        if dv <= 0.0 or uniforms[m] < np.exp(-dv / temperature):
-            if dv > 0.0:
-                counts[2] += 1
+        if anneal_accepts(v_new - v, uniforms[m], temperature, counts):
             q = q_new
             t = t_new
             v = v_new
-            counts[0] += 1
         m += 1
     return q, t, v
 

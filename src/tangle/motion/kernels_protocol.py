@@ -26,7 +26,7 @@ from numba import njit
 from tangle.geometry.kernels_collision import collides
 from tangle.geometry.kernels_field import TRILINEAR, FieldArrays, ball_state, estimate, field_value, xf
 from tangle.geometry.kernels_pose import quat_to_matrix
-from tangle.motion.kernels_motion import _com, propose
+from tangle.motion.kernels_motion import _com, anneal_accepts, propose, step_towards
 
 PUSH_CONTACT = 0   # stop before the step the yes/no test calls a collision
 PUSH_VOLUME = 1    # stop before the step whose overlap measure exceeds push_threshold
@@ -113,15 +113,9 @@ def push_rule(q, t, com_body, target, coll, ov, pts, rules):
     centre is within one step of it; returns the translation."""
     rot = quat_to_matrix(q)
     t = t.copy()
-    step = rules.push_step
     for _ in range(rules.max_push_steps):
-        c = rot @ com_body + t
-        d = target - c
-        dist = np.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
-        if dist <= step:
-            break
-        t_try = t + d * (step / dist)
-        if blocked(rot, t_try, coll, ov, pts, rules):
+        t_try, arrived = step_towards(rot, t, com_body, target, rules.push_step)
+        if arrived or blocked(rot, t_try, coll, ov, pts, rules):
             break
         t = t_try
     return t
@@ -168,16 +162,10 @@ def _kicks(q, t, v, com_body, kicks, m, translations, axes, angle_rad, uniforms,
                 counts[0] += 1
         else:
             v_new = measure(rot, t_new, ov, pts, rules)
-            dv = v_new - v
-            if dv > 0.0:
-                counts[1] += 1
-            if dv <= 0.0 or uniforms[m] < np.exp(-dv / rules.temperature):
-                if dv > 0.0:
-                    counts[2] += 1
+            if anneal_accepts(v_new - v, uniforms[m], rules.temperature, counts):
                 q = q_new
                 t = t_new
                 v = v_new
-                counts[0] += 1
         m += 1
     return q, t, v
 
