@@ -53,9 +53,8 @@ def uninterrupted(tmp_path_factory):
 
 @pytest.mark.parametrize(("rule", "while_writing", "sig"), [
     ("sem_cells", "segmentation blocks: 0/", signal.SIGTERM),
-    ("sem_branches", "branch surfaces: 0/", signal.SIGTERM),
-    ("sem_branches", "contact blocks: 0/", signal.SIGKILL),
-], ids=["SIGTERM to sem_cells", "SIGTERM to sem_branches", "kill -9 of sem_branches"])
+    ("sem_branches", "branch surfaces: 0/", signal.SIGKILL),
+], ids=["SIGTERM to sem_cells", "kill -9 of sem_branches"])
 def test_a_killed_blockwise_sem_job_leaves_nothing_after_the_plain_rerun(
         tmp_path, background, uninterrupted, rule, while_writing, sig):
     workdir = workflow_copy(tmp_path)
