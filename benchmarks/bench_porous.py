@@ -155,8 +155,8 @@ def main():
     text = f"""# Porous benchmark ({'quick' if args.quick else 'full'})
 
 Machine load (1, 5, 15 min) at start {tuple(round(x, 2) for x in load0)}, at end
-{tuple(round(x, 2) for x in load1)}; 2 cores shared with other sessions, so CPU times are the
-numbers to compare, wall times are what this load gave.
+{tuple(round(x, 2) for x in load1)} on 2 cores; CPU times are
+the numbers to compare between runs, wall times are what this load gave.
 
 Input: default synthetic stack (256^3 at 0.25 um, built in {t_stack:.1f} s); block {EDGE}^3 voxels
 (32 um) at corner {block.corner_voxels}, packing found {block.packing:.4f} (target 0.38).
