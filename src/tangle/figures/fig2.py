@@ -84,6 +84,7 @@ def _coordination_panel(ax, coordination: pd.DataFrame) -> None:
     ax.set_xlabel("coordination number z (convex hulls of other branches that a branch penetrates)")
     ax.set_ylabel("branches (count)")
     ax.yaxis.set_major_locator(plt.MaxNLocator(integer=True))
+    ax.set_ylim(top=ax.get_ylim()[1] * 1.4)  # headroom: the legend sits above the bars
     ax.legend(loc="upper right", fontsize=8)
     panel_label(ax, "f")
 
@@ -120,7 +121,7 @@ def draw(tables: dict, context: FigureContext) -> plt.Figure:
     _branch_views(fig, [gs[0, k + with_a] for k in range(3)], tables)
     ax = fig.add_subplot(gs[1, 0])
     drag_cdf(ax, tables["contacts"], tables["example"])
-    ax.set_title("c  drag the grey branch away from its neighbours", loc="left", fontsize=9)
+    ax.set_title("c  drag the grey branch away", loc="left", fontsize=9)
     ax = fig.add_subplot(gs[1, 1])
     msd_curves(ax, tables["msd"])
     ax.set_title("d  agitation of the grey branch", loc="left", fontsize=9)
