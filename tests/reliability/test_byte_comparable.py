@@ -12,7 +12,9 @@ import pytest
 
 pytestmark = pytest.mark.workflow
 
-TIMING = re.compile(r"second|wall|cpu|elapsed|runtime|duration", re.IGNORECASE)
+# timing names (seconds, cpu_s, wall_time_s, elapsed, ...), not the "second" colour or tree of a table
+TIMING = re.compile(r"(^|_)(seconds|elapsed|runtime|duration)(_|$)"
+                    r"|(^|_)(wall|cpu)(_time)?(_s)?$|(^|_)time_s$", re.IGNORECASE)
 
 
 def test_no_result_table_has_a_timing_column(smoke_run):
