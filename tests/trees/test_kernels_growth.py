@@ -15,14 +15,13 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from porous.twins import tilt
+from porous.twins import Splitmix, tilt
 
 from tangle.rng import kernel_seed
 from tangle.trees import kernels_growth as kg
 from tangle.trees.growth import GrowthParams, PointObstacle, grow_tree, tree_obstacle
 
 FROZEN = Path(__file__).parent / "data" / "growth_frozen_bc01e1b.npz"
-M64 = (1 << 64) - 1
 
 
 def _wall(x0=5.5, half=30.0, spacing=1.0):
@@ -62,14 +61,8 @@ def test_split_kernel_is_bit_identical_to_the_frozen_kernel(name, kw, obstacle):
 
 
 def _splitmix_reference(seed, n):
-    s, out = seed & M64, []
-    for _ in range(n):
-        s = (s + 0x9E3779B97F4A7C15) & M64
-        z = s
-        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & M64
-        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & M64
-        out.append((z ^ (z >> 31)) >> 11)
-    return [x / 2.0**53 for x in out]
+    rng = Splitmix(seed)
+    return [rng.next() for _ in range(n)]
 
 
 @settings(max_examples=30, deadline=None)
@@ -101,8 +94,6 @@ def test_point_hits_equals_brute_force(pts, q, contact):
     h = kg.point_hash(np.ascontiguousarray(pts), 2.0)
     brute = bool(len(pts)) and bool((np.linalg.norm(pts - np.array(q), axis=1) < contact).any())
     assert kg.point_hits(q[0], q[1], q[2], h, contact) == brute
-
-
 
 
 @settings(max_examples=50, deadline=None)
