@@ -10,7 +10,10 @@
 # (default: the trees and mean-field fan-outs at toy scale) with
 #   snakemake --workflow-profile workflow/profiles/slurm --configfile config/smoke.yaml
 #     --default-resources slurm_account=root slurm_partition=debug
-# and prints sacct's record of the jobs. The account and partition come from the command line, so
+# and prints sacct's record of the jobs. SLURMTEST_BASECONFIG replaces config/smoke.yaml (e.g.
+# config/config.yaml) and SLURMTEST_CONFIG, YAML text, is added after it, e.g. the SEM chain fanned
+# out into group jobs:
+#   SLURMTEST_CONFIG=$'sem:\n  block_jobs: 4\n  max_in_memory_voxels: 0\n' .ci/slurm-local.sh run sem_branches The account and partition come from the command line, so
 # the tracked profile stays untouched. Findings behind the choices (slurm.conf at
 # /etc/slurm/slurm.conf, slurmdbd needed by the plugin's defaults, SIGINT to stop snakemake):
 # shared/notes/slurm-single-node.md.
@@ -109,9 +112,14 @@ run() {
     rm -rf "$BASE/work" && mkdir -p "$BASE/work"
     cp -r "$REPO/Snakefile" "$REPO/workflow" "$REPO/config" "$BASE/work/"
     cd "$BASE/work"
+    local configs=("${SLURMTEST_BASECONFIG:-config/smoke.yaml}")
+    if [ -n "${SLURMTEST_CONFIG:-}" ]; then
+        printf '%s' "$SLURMTEST_CONFIG" > extra.yaml
+        configs+=(extra.yaml)
+    fi
     local start_time; start_time=$(date -u +%Y-%m-%dT%H:%M:%S)
     timeout -s INT -k 30 3600 snakemake "${targets[@]}" --workflow-profile workflow/profiles/slurm \
-        --configfile config/smoke.yaml \
+        --configfile "${configs[@]}" \
         --default-resources slurm_account=root slurm_partition=debug \
         --slurm-init-seconds-before-status-checks 5
     sacct -X -P -S "$start_time" -o JobID,JobName,State,Elapsed,NCPUS,ReqMem

@@ -308,10 +308,22 @@ def bench_big(lines, n: int, tile, core: int):
 
 
 QUICK_BEGIN, QUICK_END = "<!-- quick run: written by bench_sem.py --quick -->", "<!-- end of quick run -->"
+# the group-job section, written by bench_sem_jobs.py
+JOBS_SECTION = ("<!-- group jobs: written by bench_sem_jobs.py -->", "<!-- end of group jobs -->")
 
 
 def load() -> str:
     return ", ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def kept_sections() -> str:
+    """The sections of the results file that other benchmarks write (between their markers), which
+    a full run keeps."""
+    text = RESULTS.read_text() if RESULTS.is_file() else ""
+    begin, end = JOBS_SECTION
+    if begin not in text:
+        return ""
+    return "\n" + begin + text.split(begin, 1)[1].split(end, 1)[0] + end + "\n"
 
 
 def write_quick(lines: list[str]) -> str:
@@ -363,10 +375,12 @@ def main():
         f"start of the stage. Load average (1, 5, 15 min) at the start: {start}.\n",
     ]
 
+    kept = kept_sections()
+
     def write():
         text = "\n".join(lines)
         RESULTS.parent.mkdir(parents=True, exist_ok=True)
-        RESULTS.write_text(text + "\n")
+        RESULTS.write_text(text + "\n" + kept)
         return text
 
     model_params = SyntheticParams(side_um=40.0, voxel_um=(0.25,) * 3)

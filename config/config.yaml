@@ -105,6 +105,9 @@ sem:
   penetration_tol_um: 0.25
   min_branch_cells: 5
   max_in_memory_voxels: 2.7e+8
+  block_jobs: 1
+  block_voxels: 192
+  plan_cores: [16, 64, 256]
 
 # radial mean-field model (Figure 4a, 4b; units and meaning in config/README.md ## meanfield)
 meanfield:

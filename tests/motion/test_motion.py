@@ -110,6 +110,16 @@ def test_agitation_reproducible_and_split_independent():
     assert not np.array_equal(whole.trajectories, other.trajectories)
 
 
+def test_agitation_with_progress_runs_in_chunks_with_the_same_results():
+    scene = Scene("caged", (BALL, Body.from_spheres([[1.6, 0, 0]], 1.0, H, name="neighbour")),
+                  {"translate", "rotate", "collide_reject_volume"})
+    params = AgitationParams(n_steps=20, translation_length=0.3, n_replicates=13)
+    whole = agitate(scene, params, seed=5)
+    chunked = agitate(scene, params, seed=5, progress="replicates")  # 13 in chunks of >= 4
+    assert np.array_equal(whole.trajectories, chunked.trajectories)
+    assert np.array_equal(whole.accepted, chunked.accepted) and 0 < whole.accepted.sum() < 13 * 20
+
+
 def test_drag_sphere_first_contact_closed_form():
     big = Body.from_spheres([[0, 0, 0]], 2.0, 0.2)
     probe = Body.from_spheres([[0, 0, 0]], 1.0, 0.2).with_pose(Pose(translation=[3.5, 0, 0]))

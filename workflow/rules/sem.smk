@@ -15,6 +15,53 @@ SEM_CALIBRATE_INPUT = (
 SEM_QUALITY_MODEL = (
     "results/sem/bond_model.pkl" if SEM_SYNTHETIC else "results/sem/quality/bond_model.pkl"
 )
+# sem.block_jobs > 1: the blockwise chain fans out into that many group jobs per stage (cells,
+# contacts, branch geometry), each followed by one merge; the results equal the one-job chain's
+SEM_GROUPS = range(config["sem"]["block_jobs"])
+SEM_FANS_OUT = len(SEM_GROUPS) > 1
+SEM_CELLS_INPUT = (
+    {
+        "stack": SEM_STACK,
+        "plan": "results/sem/blocks/plan.json",
+        "groups": expand("results/sem/blocks/cells_{group}.zarr", group=SEM_GROUPS),
+    }
+    if SEM_FANS_OUT
+    else {"stack": SEM_STACK}
+)
+SEM_BRANCHES_INPUT = (
+    {
+        "stack": SEM_STACK,
+        "labels": "results/sem/labels.zarr",
+        "chain": "results/sem/blocks/chain.pkl",
+        "geometry": expand("results/sem/blocks/geometry_{group}.pkl", group=SEM_GROUPS),
+    }
+    if SEM_FANS_OUT
+    else {
+        "stack": SEM_STACK,
+        "labels": "results/sem/labels.zarr",
+        "model": "results/sem/bond_model.pkl",
+    }
+)
+
+
+def sem_group_estimate(stage, resource):
+    """A group job's ``mem_mb`` or ``runtime`` (minutes) from its stage's projected cost on the
+    block plan (:mod:`tangle.sem.job_plan`), with a margin of 2x and 1 GB or 10 minutes."""
+
+    def estimate(wildcards, input):
+        from tangle.sem.block_jobs import load_plan
+        from tangle.sem.job_plan import plan_stages
+
+        plan = load_plan(input.plan)
+        stages = plan_stages(plan.shape, min(plan.voxel_um), plan.core_voxels, len(SEM_GROUPS))
+        row = next(s for s in stages if s.stage.startswith(stage))
+        if resource == "mem_mb":
+            return int(2 * row.mem_mb + 1000)
+        return int(2 * row.seconds_per_job / 60 + 10)
+
+    return estimate
+
+
 SEM_QUALITY = expand(
     "results/sem/quality/stack_{replicate}.csv", replicate=range(config["sem"]["quality_stacks"])
 )
@@ -84,7 +131,7 @@ rule sem_quality_calibrate:
 
 rule sem_cells:
     input:
-        stack=SEM_STACK,
+        **SEM_CELLS_INPUT,
     output:
         labels=directory("results/sem/labels.zarr"),
         tiff="results/sem/labels.tif",
@@ -108,9 +155,7 @@ rule sem_cells:
 
 rule sem_branches:
     input:
-        stack=SEM_STACK,
-        labels=rules.sem_cells.output.labels,
-        model=rules.sem_calibrate.output.model,
+        **SEM_BRANCHES_INPUT,
     output:
         cell_branches="results/sem/cell_branches.csv",
         bonds="results/sem/bonds.csv",
@@ -132,6 +177,142 @@ rule sem_branches:
         "Bonds, branches, meshes and coordination numbers of the cells of {input.stack}"
     script:
         "../scripts/sem_branches.py"
+
+
+if SEM_FANS_OUT:
+
+    rule sem_cells_plan:
+        input:
+            stack=SEM_STACK,
+        output:
+            plan="results/sem/blocks/plan.json",
+        log:
+            log_path("sem_cells_plan"),
+        benchmark:
+            benchmark_path("sem_cells_plan")
+        threads: 1
+        resources:
+            mem_mb=4000,
+            runtime=30,
+        params:
+            **step_params("sem", "cells_plan"),
+        message:
+            "Preflight and block plan of {input.stack} for {SEM_GROUPS.stop} cell group jobs"
+        script:
+            "../scripts/sem_cells_plan.py"
+
+    rule sem_cells_group:
+        input:
+            stack=SEM_STACK,
+            plan=rules.sem_cells_plan.output.plan,
+        output:
+            cells=directory("results/sem/blocks/cells_{group}.zarr"),
+        log:
+            log_path("sem_cells_group", "group"),
+        benchmark:
+            benchmark_path("sem_cells_group", "group")
+        wildcard_constraints:
+            group=r"\d+",
+        threads: 1
+        resources:
+            mem_mb=sem_group_estimate("cells: block", "mem_mb"),
+            runtime=sem_group_estimate("cells: block", "runtime"),
+        params:
+            **step_params("sem", "cells_group"),
+        message:
+            "Cells of block group {wildcards.group} of {input.stack}"
+        script:
+            "../scripts/sem_cells_group.py"
+
+    rule sem_contacts_group:
+        input:
+            stack=SEM_STACK,
+            labels=rules.sem_cells.output.labels,
+            plan=rules.sem_cells_plan.output.plan,
+        output:
+            sums="results/sem/blocks/contacts_{group}.npz",
+        log:
+            log_path("sem_contacts_group", "group"),
+        benchmark:
+            benchmark_path("sem_contacts_group", "group")
+        wildcard_constraints:
+            group=r"\d+",
+        threads: 1
+        resources:
+            mem_mb=sem_group_estimate("shapes and contacts", "mem_mb"),
+            runtime=sem_group_estimate("shapes and contacts", "runtime"),
+        params:
+            **step_params("sem", "contacts_group"),
+        message:
+            "Cell moments and contact sums of block group {wildcards.group}"
+        script:
+            "../scripts/sem_contacts_group.py"
+
+    rule sem_bonds:
+        input:
+            stack=SEM_STACK,
+            labels=rules.sem_cells.output.labels,
+            model=rules.sem_calibrate.output.model,
+            plan=rules.sem_cells_plan.output.plan,
+            sums=expand(rules.sem_contacts_group.output.sums, group=SEM_GROUPS),
+        output:
+            chain="results/sem/blocks/chain.pkl",
+        log:
+            log_path("sem_bonds"),
+        benchmark:
+            benchmark_path("sem_bonds")
+        threads: 1
+        resources:
+            mem_mb=sem_group_estimate("bud-scar", "mem_mb"),
+            runtime=sem_group_estimate("bud-scar", "runtime"),
+        params:
+            **step_params("sem", "bonds"),
+        message:
+            "Shapes and contacts merged from {SEM_GROUPS.stop} groups, bud-scar rings, bonds, branches"
+        script:
+            "../scripts/sem_bonds.py"
+
+    rule sem_geometry_group:
+        input:
+            labels=rules.sem_cells.output.labels,
+            chain=rules.sem_bonds.output.chain,
+            plan=rules.sem_cells_plan.output.plan,
+        output:
+            geometry="results/sem/blocks/geometry_{group}.pkl",
+        log:
+            log_path("sem_geometry_group", "group"),
+        benchmark:
+            benchmark_path("sem_geometry_group", "group")
+        wildcard_constraints:
+            group=r"\d+",
+        threads: 1
+        resources:
+            mem_mb=sem_group_estimate("branch geometry", "mem_mb"),
+            runtime=sem_group_estimate("branch geometry", "runtime"),
+        params:
+            **step_params("sem", "geometry_group"),
+        message:
+            "Surfaces, hulls and alpha shapes of branch group {wildcards.group}"
+        script:
+            "../scripts/sem_geometry_group.py"
+
+
+rule sem_plan:
+    input:
+        **({} if SEM_SYNTHETIC else {"stack": SEM_STACK}),
+    output:
+        plan="results/sem/plan.md",
+    log:
+        log_path("sem_plan"),
+    benchmark:
+        benchmark_path("sem_plan")
+    localrule: True
+    params:
+        **step_params("sem", "plan"),
+    message:
+        "Jobs, memory and projected time of the blockwise SEM chain (and of 2048^3 and 4000^3 cubes)"
+    script:
+        "../scripts/sem_plan.py"
 
 
 rule sem_quality_stack:

@@ -391,4 +391,34 @@ properties:
     description: >
       stacks with more voxels (voxels; 2.7e8 is about 640^3; 0 = every stack) run the chain
       blockwise (cells, contacts, shapes, branch crops) over the Zarr label volume, with peak
-      memory set by 192^3-voxel blocks, not the stack
+      memory set by the blocks (sem.block_voxels), not the stack
+  block_jobs:
+    type: integer
+    minimum: 1
+    maximum: 100000
+    default: 1
+    description: >
+      jobs per fanned-out stage of the blockwise chain (count). 1: sem_cells and sem_branches run
+      the chain alone. More: the stack is always taken blockwise and every heavy stage (cells,
+      shapes and contacts, branch geometry) runs as that many group jobs (rules sem_cells_group,
+      sem_contacts_group, sem_geometry_group, each followed by one merge: sem_cells, sem_bonds,
+      sem_branches), in parallel on local cores or as Slurm jobs; the results are bit-identical
+      for any number of jobs. Target sem_plan prints the jobs, memory and projected time
+  block_voxels:
+    type: integer
+    minimum: 16
+    maximum: 4096
+    default: 192
+    description: >
+      side of the blocks of the blockwise chain (voxels); each is segmented with a 14 um halo, so
+      peak memory per job grows with (block_voxels + 2 x halo)^3
+  plan_cores:
+    type: array
+    items:
+      type: integer
+      minimum: 1
+    minItems: 1
+    default: [16, 64, 256]
+    description: >
+      core counts the sem_plan target projects the wall time of the blockwise chain for (cores),
+      on the input and on 2048^3 and 4000^3 cubes, from per-block costs measured on one core

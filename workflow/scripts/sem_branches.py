@@ -8,7 +8,10 @@ from tangle.workflow.sem import SemConfig, branch_tables, open_input
 with job(snakemake, SemConfig) as ctx:
     inp, out = snakemake.input, snakemake.output
     stack = open_input(ctx.config, inp.stack)
-    tables = branch_tables(ctx.config, stack, inp.labels, BondModel.load(inp.model), out.meshes)
+    # with sem.block_jobs > 1 the bonds come from sem_bonds, the geometry from sem_geometry_group
+    model = BondModel.load(inp.model) if "model" in inp.keys() else None
+    tables = branch_tables(ctx.config, stack, inp.labels, model, out.meshes, inp.get("chain"),
+                           list(inp.get("geometry", [])))
     prov = ctx.provenance(stack=stack.source, voxel_um=stack.voxel_um.tolist(), note=tables.note,
                           appearance=tables.appearance)
     for name in ("cell_branches", "bonds", "branches", "penetrations", "coordination"):

@@ -8,7 +8,9 @@ from tangle.workflow.sem import SemConfig, export_labels, open_input, segment_in
 with job(snakemake, SemConfig) as ctx:
     out = snakemake.output
     stack = open_input(ctx.config, snakemake.input.stack)
-    found = segment_input(ctx.config, ctx.seed, stack, out.labels)  # the preflight first: may stop here
+    # the preflight first: may stop here; with sem.block_jobs > 1 the cell groups are merged
+    found = segment_input(ctx.config, ctx.seed, stack, out.labels, snakemake.input.get("plan"),
+                          list(snakemake.input.get("groups", [])))
     export_labels(found.labels, out.tiff, stack)
     prov = ctx.provenance(stack=stack.source, voxel_um=stack.voxel_um.tolist(), cells=len(found.cells),
                           appearance=found.record.appearance.as_dict(), preflight=found.preflight.as_dict())

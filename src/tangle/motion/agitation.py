@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from tangle.geometry.pose import random_axes, random_translations
@@ -23,6 +24,7 @@ from tangle.geometry.queries import check_estimator
 from tangle.motion import kernels_motion as _km
 from tangle.motion.msd import fit_slope, msd_all_lags
 from tangle.motion.scene import Scene
+from tangle.progress import track
 from tangle.rng import generator
 
 
@@ -95,7 +97,7 @@ def draw_moves(seed: int, scene: Scene, params: AgitationParams, replicate: int)
 
 
 def agitate(scene: Scene, params: AgitationParams, seed: int,
-            replicates: range | None = None) -> AgitationResult:
+            replicates: range | None = None, progress: str | None = None) -> AgitationResult:
     """Run the agitation replicates of ``scene``.
 
     Parameters
@@ -109,6 +111,9 @@ def agitate(scene: Scene, params: AgitationParams, seed: int,
     replicates : range, optional
         Which replicates to run (default all ``params.n_replicates``); results do not depend on
         the split.
+    progress : str, optional
+        Report progress (:func:`tangle.progress.track`) under this name, in chunks of replicates
+        (the results are the same).
 
     Returns
     -------
@@ -128,6 +133,18 @@ def agitate(scene: Scene, params: AgitationParams, seed: int,
         raise ValueError("agitation uses hard rejection (collide_reject); collide_anneal belongs "
                          "to push_and_jiggle")
     reps = range(params.n_replicates) if replicates is None else replicates
+    if progress is None:
+        trajs, accepted = _run_replicates(scene, params, seed, reps)
+    else:  # in chunks of replicates, each chunk threaded, logged as it finishes
+        size = max(2 * numba.get_num_threads(), -(-len(reps) // 10))
+        chunks = [reps[i:i + size] for i in range(0, len(reps), size)]
+        parts = [_run_replicates(scene, params, seed, c) for c in track(chunks, desc=progress)]
+        trajs, accepted = (np.concatenate([p[k] for p in parts]) for k in (0, 1))
+    return summarise(trajs, accepted, params)
+
+
+def _run_replicates(scene: Scene, params: AgitationParams, seed: int, reps: range):
+    """Trajectories and accepted-move counts of the replicates ``reps`` (threaded kernels)."""
     draws = [draw_moves(seed, scene, params, r) for r in reps]
     tr = np.ascontiguousarray(np.array([d[0] for d in draws]).reshape(len(reps), -1, 3))
     ax = np.ascontiguousarray(np.array([d[1] for d in draws]).reshape(len(reps), -1, 3))
@@ -136,14 +153,9 @@ def agitate(scene: Scene, params: AgitationParams, seed: int,
     q0, t0 = np.array(body.pose.quaternion), np.array(body.pose.translation)
     com = np.ascontiguousarray(body.centre_of_mass)
     if "collide_reject_volume" in scene.effects:
-        trajs, accepted = _km.agitate_many_volume(
-            q0, t0, com, tr, ax, float(angle), float(params.rejection_volume),
-            scene.overlap_arguments(params.estimator),
-        )
-    else:
-        trajs, accepted = _km.agitate_many(q0, t0, com, tr, ax, float(angle),
-                                           scene.collision_arguments())
-    return summarise(trajs, accepted, params)
+        return _km.agitate_many_volume(q0, t0, com, tr, ax, float(angle), float(params.rejection_volume),
+                                       scene.overlap_arguments(params.estimator))
+    return _km.agitate_many(q0, t0, com, tr, ax, float(angle), scene.collision_arguments())
 
 
 def summarise(trajs: np.ndarray, accepted: np.ndarray, params: AgitationParams):

@@ -9,6 +9,7 @@ for one the chain cannot handle), ``appearance`` (which phase is the cells, whet
 detected or configured), ``segment`` (cells in memory), ``blocks`` (cells of stacks larger than
 memory), ``contacts`` (contact features), ``bonds`` (calibrated scores), ``branching`` (optimal
 branching), ``chain`` (cells to branches, calibration), ``blockwise_chain`` (the same blockwise),
+``block_jobs`` (the blockwise chain split into group jobs, with the same results),
 ``branches`` (surfaces, hulls, coordination), ``analysis`` (one stack end to end, in two stages;
 the Figure 2b branch choice), ``quality`` and ``evaluation`` (scores against ground truth).
 
@@ -44,7 +45,15 @@ from tangle.sem.appearance import (
     orient,
     resolve_appearance,
 )
-from tangle.sem.blocks import BlockSegmentation, segment_blockwise
+from tangle.sem.block_jobs import (
+    cells_from_groups,
+    chain_from_groups,
+    read_geometry_groups,
+    write_cell_group,
+    write_contact_group,
+    write_geometry_group,
+)
+from tangle.sem.blocks import BlockPlan, BlockSegmentation, plan_blocks, segment_blockwise
 from tangle.sem.blockwise_chain import chain_from_label_store, scan_contacts, scan_shapes
 from tangle.sem.bonds import BondModel, fit_bond_model, optimal_bonds
 from tangle.sem.branches import (
@@ -104,6 +113,7 @@ __all__ = [
     "SUFFIXES",
     "Appearance",
     "ArtefactParams",
+    "BlockPlan",
     "BlockSegmentation",
     "BondModel",
     "BranchGeometry",
@@ -164,6 +174,13 @@ __all__ = [
     "scan_contacts",
     "scan_shapes",
     "segment_blockwise",
+    "plan_blocks",
+    "cells_from_groups",
+    "chain_from_groups",
+    "read_geometry_groups",
+    "write_cell_group",
+    "write_contact_group",
+    "write_geometry_group",
     "segment_cells",
     "select_entangled",
     "select_figure_branches",

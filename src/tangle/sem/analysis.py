@@ -92,11 +92,18 @@ def find_cells(stack: Stack, out, params: SegmentParams, seed: int = 0, in_memor
                                     seg.appearance)
         return cell_shapes(seg.labels, voxel), record
     seg = segment_blockwise(stack, out, params, core_voxels=core_voxels, seed=seed)
-    if seg.n_cells == 0:
-        raise ValueError(f"stack {stack.source}: no cell of at least {params.min_cell_volume_um3} um^3 found")
-    shapes, _ = scan_shapes(out, voxel, seg.n_cells, core_voxels)
-    gains = tuple(float(g) for g in seg.gains)
-    return shapes, SegmentationRecord(seg.n_cells, params.smooth_um, seg.low, seg.high, gains, seg.appearance)
+    record = SegmentationRecord(seg.n_cells, params.smooth_um, seg.low, seg.high,
+                                tuple(float(g) for g in seg.gains), seg.appearance)
+    return blockwise_shapes(out, record, voxel, core_voxels, params, stack.source), record
+
+
+def blockwise_shapes(out, record: SegmentationRecord, voxel_um, core_voxels: int, params: SegmentParams,
+                     source: str) -> pd.DataFrame:
+    """The per-cell table of a blockwise segmentation into ``out`` (:func:`scan_shapes`); a
+    ValueError naming ``source`` when it found no cell."""
+    if record.n_cells == 0:
+        raise ValueError(f"stack {source}: no cell of at least {params.min_cell_volume_um3} um^3 found")
+    return scan_shapes(out, voxel_um, record.n_cells, core_voxels)[0]
 
 
 def with_coordination(result: ChainResult, geoms: list[BranchGeometry],

@@ -8,14 +8,16 @@ block with a halo of at least one cell length around its core
 (:func:`~tangle.sem.segment.label_cells`); a cell belongs to the block whose core holds its
 centroid, so (with the halo longer than any cell) every cell is segmented whole, once, and written
 to the output Zarr with a global label. Peak memory is set by the block plus halo, not by the
-stack.
+stack. What the blocks share is settled once in a :class:`BlockPlan` (:func:`plan_blocks`); each
+block's cells (:func:`owned_cells`) are written in block order (:func:`write_owned`), which is what
+:mod:`tangle.sem.block_jobs` splits into separate jobs with the same labels.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 from scipy import ndimage
@@ -126,27 +128,126 @@ def _sample_thresholds(stack: Stack, cores, halo, gains, look: Appearance, param
     return float(np.median(lows)), float(np.median(highs))
 
 
-def _segment_block(stack: Stack, core, halo, gains, look: Appearance, low: float, high: float,
-                   params: SegmentParams):
-    """Cells of one block (with halo) that the block owns (centroid in its core), as
-    ``(region, labels)``: the block's region of the stack and its labels 1..k (0 elsewhere)."""
+@dataclass(frozen=True)
+class BlockPlan:
+    """What every block of a blockwise segmentation shares, settled once before any block is
+    segmented: the stack's shape and voxel size, the block grid (core side, halo in voxels per
+    axis) and the segmentation's per-slice gains, thresholds and appearance. Blocks are numbered
+    in the order of :func:`core_blocks`; :meth:`to_attrs` is JSON-ready and round-trips exactly, so
+    separate jobs segment their blocks as one process would."""
+
+    shape: tuple[int, int, int]
+    voxel_um: tuple[float, float, float]
+    core_voxels: int
+    halo: tuple[int, int, int]
+    gains: tuple[float, ...]
+    low: float
+    high: float
+    appearance: Appearance
+
+    @property
+    def cores(self) -> list[tuple[slice, slice, slice]]:
+        """The core slices of every block, in block order."""
+        return list(core_blocks(self.shape, (self.core_voxels,) * 3))
+
+    def gain_array(self) -> np.ndarray:
+        return np.asarray(self.gains, dtype=np.float32)
+
+    def to_attrs(self) -> dict:
+        """JSON-ready attributes (floats round-trip exactly)."""
+        return {"shape": list(self.shape), "voxel_um": [float(v) for v in self.voxel_um],
+                "core_voxels": int(self.core_voxels), "halo": list(self.halo),
+                "gains": [float(g) for g in self.gains], "low": float(self.low), "high": float(self.high),
+                "appearance": self.appearance.as_dict()}
+
+    @classmethod
+    def from_attrs(cls, attrs) -> BlockPlan:
+        """The plan of :meth:`to_attrs` (a ValueError naming what is missing)."""
+        missing = sorted({f.name for f in fields(cls)} - set(attrs))
+        if missing:
+            raise ValueError(f"block plan lacks {missing}: was it written by tangle.sem.plan_blocks?")
+        return cls(tuple(int(s) for s in attrs["shape"]), tuple(float(v) for v in attrs["voxel_um"]),
+                   int(attrs["core_voxels"]), tuple(int(h) for h in attrs["halo"]),
+                   tuple(float(g) for g in attrs["gains"]), float(attrs["low"]), float(attrs["high"]),
+                   Appearance.from_dict(attrs["appearance"]))
+
+
+@dataclass(frozen=True)
+class OwnedCells:
+    """The cells one block owns (centroid in its core): labels 1..k (0 elsewhere) on the bounding
+    box of their voxels, which starts at voxel ``start`` of the stack (k = 0: an empty box)."""
+
+    start: tuple[int, int, int]
+    labels: np.ndarray
+
+    @property
+    def count(self) -> int:
+        return int(self.labels.max()) if self.labels.size else 0
+
+
+def plan_blocks(stack: Stack, params: SegmentParams, core_voxels: int = 192, halo_um: float = 14.0,
+                sample_blocks: int = 4, seed: int = 0) -> BlockPlan:
+    """Settle a blockwise segmentation of ``stack``: the drift gains (:func:`stack_gains`), the
+    appearance (:func:`sample_appearance`) and the two thresholds (medians over ``sample_blocks``
+    random blocks); arguments as :func:`segment_blockwise`."""
     voxel = check_voxel(stack.voxel_um)
-    region = with_halo(core, halo, stack.shape)
-    smooth = oriented_smooth(stack.data[region], voxel, params.smooth_um, gains[region[0]], look)
-    labels = label_cells(smooth, voxel, look, low, high, params)
+    if core_voxels < 16:
+        raise ValueError(f"core_voxels={core_voxels} must be >= 16")
+    if not (math.isfinite(halo_um) and halo_um > 0):
+        raise ValueError(f"halo_um={halo_um} must be > 0 um")
+    if sample_blocks < 1:
+        raise ValueError(f"sample_blocks={sample_blocks} must be >= 1")
+    halo = tuple(int(np.ceil(halo_um / v)) for v in voxel)
+    look, gains = sample_appearance(stack, stack_gains(stack, seed=seed), params, seed)
+    rng = np.random.default_rng(seed)
+    cores = list(core_blocks(stack.shape, (core_voxels,) * 3))
+    low, high = _sample_thresholds(stack, cores, halo, gains, look, params, rng, sample_blocks)
+    return BlockPlan(tuple(int(s) for s in stack.shape), tuple(float(v) for v in voxel), int(core_voxels),
+                     halo, tuple(float(g) for g in gains), low, high, look)
+
+
+def owned_cells(stack: Stack, plan: BlockPlan, block: int, params: SegmentParams) -> OwnedCells:
+    """The cells block ``block`` of ``plan`` owns: segmented on the block with its halo
+    (:func:`~tangle.sem.segment.label_cells`), kept where their centroid lies in the core."""
+    if tuple(stack.shape) != plan.shape:
+        raise ValueError(f"stack {stack.source} has shape {stack.shape}, the block plan {plan.shape}")
+    core = plan.cores[block]
+    region = with_halo(core, plan.halo, plan.shape)
+    gains = plan.gain_array()[region[0]]
+    smooth = oriented_smooth(stack.data[region], plan.voxel_um, params.smooth_um, gains, plan.appearance)
+    labels = label_cells(smooth, plan.voxel_um, plan.appearance, plan.low, plan.high, params)
     del smooth
     n = int(labels.max())
     if n == 0:
-        return region, labels
+        return OwnedCells((0, 0, 0), np.zeros((0, 0, 0), dtype=np.int32))
     centroids = np.array(
         ndimage.center_of_mass(np.ones_like(labels, dtype=np.uint8), labels, np.arange(1, n + 1))
     )
     absolute = centroids + np.array([r.start for r in region])
     owned = np.all([(absolute[:, k] >= core[k].start) & (absolute[:, k] < core[k].stop) for k in range(3)],
                    axis=0)
+    if not owned.any():
+        return OwnedCells((0, 0, 0), np.zeros((0, 0, 0), dtype=np.int32))
     lut = np.zeros(n + 1, dtype=np.int32)
     lut[1:][owned] = np.arange(1, int(owned.sum()) + 1, dtype=np.int32)
-    return region, lut[labels]
+    mine = lut[labels]
+    box = ndimage.find_objects((mine > 0).astype(np.uint8))[0]
+    return OwnedCells(tuple(r.start + b.start for r, b in zip(region, box, strict=True)), mine[box])
+
+
+def write_owned(out, owned: OwnedCells, first_label: int) -> int:
+    """Write a block's cells into the label volume ``out`` as labels ``first_label + 1 ...``,
+    onto voxels no earlier block has claimed; the number of cells written."""
+    k = owned.count
+    if k == 0:
+        return 0
+    region = tuple(slice(a, a + n) for a, n in zip(owned.start, owned.labels.shape, strict=True))
+    mine = np.where(owned.labels > 0, owned.labels + np.int32(first_label), 0).astype(np.int32)
+    current = np.asarray(out[region])
+    write = (mine > 0) & (current == 0)
+    current[write] = mine[write]
+    out[region] = current
+    return k
 
 
 def segment_blockwise(
@@ -165,7 +266,7 @@ def segment_blockwise(
     stack : Stack
         The grey-level stack (z, y, x), read one block at a time.
     out : zarr.Array or ndarray of int32, shape ``stack.shape``
-        Zeros on entry; the cell labels 1..n on return (0 = resin).
+        Zeros on entry; the cell labels 1..n on return.
     params : SegmentParams
     core_voxels : int
         Side of the block cores (voxels, >= 16).
@@ -180,31 +281,15 @@ def segment_blockwise(
     -------
     BlockSegmentation
         Cell count, per-slice gains, the two thresholds and the appearance used.
+
+    See Also
+    --------
+    tangle.sem.block_jobs : the same blocks segmented by separate jobs, with the same labels.
     """
-    voxel = check_voxel(stack.voxel_um)
     if tuple(out.shape) != stack.shape:
         raise ValueError(f"out has shape {tuple(out.shape)}, the stack {stack.shape}")
-    if core_voxels < 16:
-        raise ValueError(f"core_voxels={core_voxels} must be >= 16")
-    if not (math.isfinite(halo_um) and halo_um > 0):
-        raise ValueError(f"halo_um={halo_um} must be > 0 um")
-    if sample_blocks < 1:
-        raise ValueError(f"sample_blocks={sample_blocks} must be >= 1")
-    halo = tuple(int(np.ceil(halo_um / v)) for v in voxel)
-    look, gains = sample_appearance(stack, stack_gains(stack, seed=seed), params, seed)
-    rng = np.random.default_rng(seed)
-    cores = list(core_blocks(stack.shape, (core_voxels,) * 3))
-    low, high = _sample_thresholds(stack, cores, halo, gains, look, params, rng, sample_blocks)
+    plan = plan_blocks(stack, params, core_voxels, halo_um, sample_blocks, seed)
     n_cells = 0
-    for c in track(cores, desc="segmentation blocks"):
-        region, mine = _segment_block(stack, c, halo, gains, look, low, high, params)
-        k = int(mine.max())
-        if k == 0:
-            continue
-        mine = np.where(mine > 0, mine + np.int32(n_cells), 0).astype(np.int32)
-        n_cells += k
-        current = np.asarray(out[region])
-        write = (mine > 0) & (current == 0)
-        current[write] = mine[write]
-        out[region] = current
-    return BlockSegmentation(n_cells, gains, low, high, look)
+    for block in track(range(len(plan.cores)), desc="segmentation blocks"):
+        n_cells += write_owned(out, owned_cells(stack, plan, block, params), n_cells)
+    return BlockSegmentation(n_cells, plan.gain_array(), plan.low, plan.high, plan.appearance)

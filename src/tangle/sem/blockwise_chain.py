@@ -11,10 +11,14 @@ of the image is seen as the segmentation saw it: scaled by the record's slice ga
 oriented by its appearance. Bonds and branches work on the (small) tables; branch geometry reads
 one branch bounding box at a time (:func:`~tangle.sem.branches.branch_geometries_from_crops`).
 Given the same labels, every result equals the in-memory chain's up to the round-off of the
-summed moments.
+summed moments. The per-block sums (:class:`ShapeSums`, :func:`block_contact_sums`) are kept per
+block and added in block order (:func:`chain_from_sums`), so any subset of blocks can be summed by
+a separate job (:mod:`tangle.sem.block_jobs`) with bit-identical totals.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -25,7 +29,9 @@ from tangle.sem.blocks import core_blocks, with_halo
 from tangle.sem.bonds import BondModel
 from tangle.sem.chain import ChainResult, SegmentationRecord, bond_forest
 from tangle.sem.contacts import (
+    MOMENTS,
     RING_RADII_UM,
+    SUM_COLUMNS,
     bounding_boxes,
     contact_sums,
     contacts_from_sums,
@@ -48,6 +54,66 @@ def _check_scan(labels, image, voxel_um, core_voxels: int):
     if core_voxels < 8:
         raise ValueError(f"core_voxels={core_voxels} must be >= 8")
     return voxel, shape
+
+
+@dataclass(frozen=True)
+class ShapeSums:
+    """Per-block moment sums (:func:`~tangle.sem.contacts.moment_sums`) of the labels present in
+    each block's core, kept sparse and in block order so that any split of the blocks into jobs
+    adds up to the same floating-point totals: ``block`` (block index of each row), ``label``,
+    ``moments`` (rows, 10) and the bounding boxes ``box`` (n_cells, 6) of the cells seen."""
+
+    block: np.ndarray
+    label: np.ndarray
+    moments: np.ndarray
+    box: np.ndarray
+
+    @classmethod
+    def concat(cls, parts: list[ShapeSums]) -> ShapeSums:
+        """The sums of several block sets, in the order given (box: the union)."""
+        box = parts[0].box.copy()
+        for part in parts[1:]:
+            seen, mine = part.box[:, 3] > 0, box[:, 3] > 0
+            both = seen & mine
+            box[both, :3] = np.minimum(box[both, :3], part.box[both, :3])
+            box[both, 3:] = np.maximum(box[both, 3:], part.box[both, 3:])
+            box[seen & ~mine] = part.box[seen & ~mine]
+        return cls(*(np.concatenate([getattr(p, f) for p in parts]) for f in ("block", "label", "moments")),
+                   box)
+
+    def totals(self) -> np.ndarray:
+        """(n_cells + 1, 10) moment sums of the whole stack, added in block order."""
+        out = np.zeros((len(self.box) + 1, self.moments.shape[1]))
+        order = np.argsort(self.block, kind="stable")
+        for blk in np.unique(self.block):
+            rows = order[self.block[order] == blk]
+            out[self.label[rows]] += self.moments[rows]
+        return out
+
+
+def shape_sums(labels, voxel_um, n_cells: int, core_voxels: int = 192, blocks=None) -> ShapeSums:
+    """:class:`ShapeSums` of the blocks ``blocks`` (indices into :func:`core_blocks`; default
+    all) of a label volume read one block at a time."""
+    voxel, shape = _check_scan(labels, None, voxel_um, core_voxels)
+    cores = list(core_blocks(shape, (core_voxels,) * 3))
+    blocks = range(len(cores)) if blocks is None else blocks
+    box = np.zeros((n_cells, 6), dtype=np.int64)
+    box[:, :3] = np.iinfo(np.int64).max
+    parts = []
+    for blk in track(list(blocks), desc="cell shape blocks"):
+        lab = np.asarray(labels[cores[blk]])
+        start = np.array([c.start for c in cores[blk]])
+        sums = moment_sums(lab, voxel, n_cells, start)
+        present = np.flatnonzero(sums[:, 0] > 0)
+        parts.append((np.full(len(present), blk, dtype=np.int64), present, sums[present]))
+        found = bounding_boxes(lab, n_cells)
+        here = found[:, 3] > 0
+        box[here, :3] = np.minimum(box[here, :3], found[here, :3] + start)
+        box[here, 3:] = np.maximum(box[here, 3:], found[here, 3:] + start)
+    box[box[:, 3] == 0, :3] = 0
+    if not parts:
+        return ShapeSums(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, len(MOMENTS))), box)
+    return ShapeSums(*(np.concatenate(col) for col in zip(*parts, strict=True)), box)
 
 
 def scan_shapes(labels, voxel_um, n_cells: int, core_voxels: int = 192) -> tuple[pd.DataFrame, np.ndarray]:
@@ -73,20 +139,15 @@ def scan_shapes(labels, voxel_um, n_cells: int, core_voxels: int = 192) -> tuple
     cell_box : ndarray of int64, shape (n_cells, 6)
         z0 y0 x0 z1 y1 x1 (stop exclusive) of each cell; zeros for an empty label.
     """
-    voxel, shape = _check_scan(labels, None, voxel_um, core_voxels)
-    moments = np.zeros((n_cells + 1, 10))
-    box = np.zeros((n_cells, 6), dtype=np.int64)
-    box[:, :3] = np.iinfo(np.int64).max
-    for core in track(list(core_blocks(shape, (core_voxels,) * 3)), desc="cell shape blocks"):
-        lab = np.asarray(labels[core])
-        start = np.array([c.start for c in core])
-        moments += moment_sums(lab, voxel, n_cells, start)
-        found = bounding_boxes(lab, n_cells)
-        here = found[:, 3] > 0
-        box[here, :3] = np.minimum(box[here, :3], found[here, :3] + start)
-        box[here, 3:] = np.maximum(box[here, 3:], found[here, 3:] + start)
-    box[box[:, 3] == 0, :3] = 0
-    return with_truncation(shapes_from_moments(moments, voxel), box, shape), box
+    sums = shape_sums(labels, voxel_um, n_cells, core_voxels)
+    return shapes_and_boxes(sums, voxel_um, labels.shape)
+
+
+def shapes_and_boxes(sums: ShapeSums, voxel_um, shape) -> tuple[pd.DataFrame, np.ndarray]:
+    """The cell shapes and boxes of :func:`scan_shapes` from the :class:`ShapeSums` of every block
+    of a stack of ``shape``."""
+    voxel = check_voxel(voxel_um)
+    return with_truncation(shapes_from_moments(sums.totals(), voxel), sums.box, tuple(shape)), sums.box
 
 
 def scan_contacts(
@@ -131,13 +192,29 @@ def scan_contacts(
     DataFrame
         As :func:`~tangle.sem.contacts.contacts`, with ``ring_brightness``.
     """
+    sums = block_contact_sums(labels, image, gains, voxel_um, smooth_um, reach_um, core_voxels, appearance)
+    table = contacts_from_sums(sums, wall_level)
+    ring = scan_ring_brightness(image, gains, voxel_um, smooth_um, table, shapes, wall_level, core_voxels,
+                                appearance)
+    return table.assign(ring_brightness=ring)
+
+
+def block_contact_sums(labels, image, gains: np.ndarray, voxel_um, smooth_um: float, reach_um: float,
+                       core_voxels: int = 192, appearance: Appearance | None = None,
+                       blocks=None) -> pd.DataFrame:
+    """The per-contact face sums (:func:`~tangle.sem.contacts.contact_sums`) of the blocks
+    ``blocks`` (indices into :func:`core_blocks`; default all), one table per block concatenated
+    in block order, so that any split of the blocks into jobs gives the same table; arguments as
+    :func:`scan_contacts`."""
     voxel, shape = _check_scan(labels, image, voxel_um, core_voxels)
     if np.shape(gains) != (shape[0],):
         raise ValueError(f"gains has shape {np.shape(gains)}, expected one per z-slice ({shape[0]},)")
     reach = (int(np.ceil(reach_um / voxel.min())) + 2,) * 3
     blur = tuple(int(np.ceil(4.0 * smooth_um / v)) + 1 if smooth_um > 0 else 0 for v in voxel)
-    parts = []
-    for core in track(list(core_blocks(shape, (core_voxels,) * 3)), desc="contact blocks"):
+    cores = list(core_blocks(shape, (core_voxels,) * 3))
+    parts = [pd.DataFrame(columns=list(SUM_COLUMNS))]
+    for blk in track(list(range(len(cores)) if blocks is None else blocks), desc="contact blocks"):
+        core = cores[blk]
         region = with_halo(core, reach, shape)
         lab = np.asarray(labels[region])
         offset = np.array([r.start for r in region])
@@ -148,10 +225,7 @@ def scan_contacts(
         parts.append(contact_sums(lab, smooth[inner], voxel, reach_um, offset, local))
         del lab, smooth
     found = [p for p in parts if len(p)]
-    table = contacts_from_sums(pd.concat(found, ignore_index=True) if found else parts[0], wall_level)
-    ring = scan_ring_brightness(image, gains, voxel, smooth_um, table, shapes, wall_level, core_voxels,
-                                appearance)
-    return table.assign(ring_brightness=ring)
+    return pd.concat(found, ignore_index=True) if found else parts[0]
 
 
 def scan_ring_brightness(
@@ -220,13 +294,32 @@ def chain_from_label_store(
     cell_box : ndarray of int64, shape (n, 6)
         Voxel bounding box of every cell (see :func:`scan_shapes`).
     """
+    gains = _record_gains(record)
+    sums = shape_sums(labels, voxel_um, record.n_cells, core_voxels)
+    faces = block_contact_sums(labels, image, gains, voxel_um, record.smooth_um, reach_um, core_voxels,
+                               record.appearance)
+    return chain_from_sums(sums, faces, labels, image, record, voxel_um, model, core_voxels)
+
+
+def _record_gains(record: SegmentationRecord) -> np.ndarray:
     gains = record.gain_array()
     if gains is None:
         raise ValueError("the blockwise chain needs the slice gains of the segmentation record (a "
                          "blockwise segmentation, or one that left the slices unscaled)")
-    shapes, box = scan_shapes(labels, voxel_um, record.n_cells, core_voxels)
-    table = scan_contacts(labels, image, gains, record.high, voxel_um, shapes, record.smooth_um, reach_um,
-                          core_voxels, record.appearance)
-    pairs = pair_features(table, shapes)
+    return gains
+
+
+def chain_from_sums(sums: ShapeSums, faces: pd.DataFrame, labels, image, record: SegmentationRecord,
+                    voxel_um, model: BondModel, core_voxels: int = 192) -> tuple[ChainResult, np.ndarray]:
+    """:func:`chain_from_label_store` from the block sums of every block: the :class:`ShapeSums`
+    and the contact face sums (:func:`block_contact_sums`), both in block order; the bud-scar rings
+    are sampled here (:func:`scan_ring_brightness`). Arguments and returns as
+    :func:`chain_from_label_store`."""
+    gains = _record_gains(record)
+    shapes, box = shapes_and_boxes(sums, voxel_um, labels.shape)
+    table = contacts_from_sums(faces, record.high)
+    ring = scan_ring_brightness(image, gains, voxel_um, record.smooth_um, table, shapes, record.high,
+                                core_voxels, record.appearance)
+    pairs = pair_features(table.assign(ring_brightness=ring), shapes)
     bonds, branch = bond_forest(pairs, len(shapes), model)
     return ChainResult(labels, shapes, pairs, bonds, branch, None), box

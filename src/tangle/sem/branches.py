@@ -135,8 +135,14 @@ def branch_geometries(
     return out
 
 
+def kept_branches(branch: np.ndarray, params: BranchGeometryParams) -> np.ndarray:
+    """The branches given geometry: those with at least ``params.min_branch_cells`` cells, in
+    branch order (``branch``: the branch of each cell)."""
+    return np.flatnonzero(np.bincount(np.asarray(branch, dtype=np.int64)) >= params.min_branch_cells)
+
+
 def branch_geometries_from_crops(
-    labels, branch: np.ndarray, cell_box: np.ndarray, voxel_um, params: BranchGeometryParams
+    labels, branch: np.ndarray, cell_box: np.ndarray, voxel_um, params: BranchGeometryParams, only=None
 ) -> list[BranchGeometry]:
     """:func:`branch_geometries` from a cell label volume read one branch bounding box at a time.
 
@@ -152,6 +158,8 @@ def branch_geometries_from_crops(
     voxel_um : float or sequence of 3 floats
         Voxel size (um, z y x).
     params : BranchGeometryParams
+    only : sequence of int, optional
+        The branches to take among those kept (default all; see :func:`kept_branches`).
 
     Returns
     -------
@@ -166,7 +174,8 @@ def branch_geometries_from_crops(
     lut = np.concatenate([[0], branch + 1])
     present = cell_box[:, 3] > 0
     out = []
-    for b in track(np.flatnonzero(cells_per_branch >= params.min_branch_cells), desc="branch surfaces"):
+    kept = kept_branches(branch, params)
+    for b in track(kept if only is None else np.intersect1d(kept, only), desc="branch surfaces"):
         members = (branch == b) & present
         if not members.any():
             continue

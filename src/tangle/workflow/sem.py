@@ -75,7 +75,22 @@ from tangle.sem import (
     write_label_tiff,
     write_meshes,
 )
-from tangle.sem.analysis import MIN_COORDINATED_BRANCHES
+from tangle.sem.analysis import MIN_COORDINATED_BRANCHES, with_coordination
+from tangle.sem.block_jobs import (
+    cells_from_groups,
+    chain_from_groups,
+    group_range,
+    load_chain,
+    load_plan,
+    read_geometry_groups,
+    save_chain,
+    save_plan,
+    write_cell_group,
+    write_contact_group,
+    write_geometry_group,
+)
+from tangle.sem.blocks import plan_blocks
+from tangle.sem.job_plan import MEASURED, plan_stages, projected_wall_seconds, projection_table
 
 log = logging.getLogger("tangle.sem")
 
@@ -92,6 +107,8 @@ _SEGMENT = ("smooth_um", "marker_depth_um", "min_cell_volume_um3", "max_foregrou
             "slice_gains")
 _CHAIN = _SEGMENT + ("reach_um",)
 _GEOMETRY = ("remesh_um", "alpha_um", "penetration_tol_um", "min_branch_cells")
+# where the chain runs: in memory, blockwise in one job, or blockwise in block_jobs group jobs
+_BLOCKS = ("max_in_memory_voxels", "block_jobs", "block_voxels")
 # the artefact knobs that switch an artefact on (the others set its strength)
 ARTEFACT_SWITCHES = {
     "slice_gain_sd": "artefact: slice gain jitter (sd of log gain)",
@@ -124,13 +141,19 @@ class SemConfig(AreaConfig):
     STEPS = {
         "synthetic_stack": Step(("side_um", "synthetic_voxel_um", *_SYNTHETIC, *_LOOK, "artefacts"),
                                 seeded=True),
-        "cells": Step((*_INPUT, *_SEGMENT, "appearance", "resin", "cell_volume_um3", "max_in_memory_voxels"),
-                      seeded=True),
+        "cells": Step((*_INPUT, *_SEGMENT, "appearance", "resin", "cell_volume_um3", *_BLOCKS), seeded=True),
+        "cells_plan": Step((*_INPUT, *_SEGMENT, "appearance", "resin", "cell_volume_um3", "block_voxels"),
+                           seeded=True),
+        "cells_group": Step((*_INPUT, *_SEGMENT, "appearance", "resin", "cell_volume_um3", *_BLOCKS),
+                            seeded=True),
+        "contacts_group": Step((*_INPUT, "reach_um", *_BLOCKS)),
+        "bonds": Step((*_INPUT, "reach_um", *_BLOCKS)),
+        "geometry_group": Step((*_INPUT, "reach_um", *_BLOCKS, *_GEOMETRY)),
         "calibrate": Step((*_INPUT, "calibration_stacks", "calibration_side_um", *_SYNTHETIC, *_CHAIN,
                            *_LOOK, "appearance", "resin"), seeded=True),
         "quality_calibrate": Step(("calibration_stacks", "calibration_side_um", "synthetic_voxel_um",
                                    *_SYNTHETIC, *_CHAIN, *_LOOK), seeded=True),
-        "branches": Step((*_INPUT, "reach_um", "max_in_memory_voxels", *_GEOMETRY)),
+        "branches": Step((*_INPUT, "reach_um", *_BLOCKS, *_GEOMETRY)),
         "quality_stack": Step(("calibration_side_um", "synthetic_voxel_um", *_SYNTHETIC, *_CHAIN,
                                *_GEOMETRY, *_LOOK, "artefacts"), seeded=True),
         "quality": Step(("quality_stacks",)),
@@ -138,6 +161,7 @@ class SemConfig(AreaConfig):
                           "calibration_stacks", *_SYNTHETIC, *_CHAIN, *_GEOMETRY, *_LOOK, "artefacts",
                           "accuracy_appearances", "accuracy_artefacts"), seeded=True),
         "paper_rows": Step(("input", "min_branch_cells")),
+        "plan": Step((*_INPUT, "side_um", "synthetic_voxel_um", *_BLOCKS, "plan_cores")),
     }
 
     input: str = "synthetic"
@@ -176,6 +200,9 @@ class SemConfig(AreaConfig):
     penetration_tol_um: float = 0.25
     min_branch_cells: int = 5
     max_in_memory_voxels: float = 2.7e8
+    block_jobs: int = 1
+    block_voxels: int = 192
+    plan_cores: tuple[int, ...] = (16, 64, 256)
 
     def __post_init__(self):
         if not self.synthetic_input:
@@ -191,6 +218,13 @@ class SemConfig(AreaConfig):
                              "or 3 (z, y, x) entries in um")
         if not self.max_in_memory_voxels >= 0:
             raise ValueError(f"max_in_memory_voxels={self.max_in_memory_voxels} must be >= 0 voxels")
+        if self.block_jobs < 1:
+            raise ValueError(f"block_jobs={self.block_jobs} must be >= 1 (1: the chain runs in sem_cells and "
+                             "sem_branches alone)")
+        if not self.plan_cores or min(self.plan_cores) < 1:
+            raise ValueError(f"plan_cores={list(self.plan_cores)} must list core counts >= 1")
+        if self.block_voxels < 16:
+            raise ValueError(f"block_voxels={self.block_voxels} must be >= 16 voxels")
         sizes = self.accuracy_voxel_um
         if not sizes:
             raise ValueError("accuracy_voxel_um must list at least one voxel size (um)")
@@ -259,8 +293,10 @@ def open_input(cfg: SemConfig, path: str | Path) -> Stack:
 
 
 def in_memory(cfg: SemConfig, stack: Stack) -> bool:
-    """Whether the chain runs on the whole stack at once (else blockwise)."""
-    return float(np.prod(stack.shape, dtype=np.float64)) <= cfg.max_in_memory_voxels
+    """Whether the chain runs on the whole stack at once (else blockwise: always when it is split
+    into ``block_jobs`` > 1 group jobs)."""
+    fits = float(np.prod(stack.shape, dtype=np.float64)) <= cfg.max_in_memory_voxels
+    return fits and cfg.block_jobs == 1
 
 
 def synthetic_stack(cfg: SemConfig, seed: int, image_path, labels_path) -> tuple[SyntheticStack, dict]:
@@ -364,19 +400,50 @@ class InputCells:
     preflight: PreflightReport
 
 
-def segment_input(cfg: SemConfig, seed: int, stack: Stack, labels_path) -> InputCells:
+def segment_input(cfg: SemConfig, seed: int, stack: Stack, labels_path, plan_path=None,
+                  group_paths=()) -> InputCells:
     """The preflight (:func:`check_input`: a stack the chain cannot handle stops here, before any
     output), then the segmentation of the input into a Zarr label volume at ``labels_path``
-    (int32, attributes ``voxel_um`` and ``segmentation``, the :class:`~tangle.sem.SegmentationRecord`)."""
+    (int32, attributes ``voxel_um`` and ``segmentation``, the :class:`~tangle.sem.SegmentationRecord`):
+    in this job, or, with ``block_jobs`` > 1, merged from the cell groups ``group_paths`` of
+    step ``cells_group`` on the block plan ``plan_path`` of step ``cells_plan``."""
     report = check_input(cfg, seed, stack)
     memory = in_memory(cfg, stack)
     log.info("cells of %s (%s voxels, %s)", stack.source, "x".join(map(str, stack.shape)),
-             "in memory" if memory else "blockwise")
+             "in memory" if memory else f"blockwise, blocks of {cfg.block_voxels}^3 voxels"
+             + (f" segmented by {cfg.block_jobs} group jobs" if group_paths else ""))
     labels = create_zarr(labels_path, stack.shape, np.int32, stack.voxel_um)
-    cells, record = find_cells(stack, labels, cfg.segment(), seed, in_memory=memory)
+    if group_paths:
+        plan = load_plan(plan_path)
+        cells, record = cells_from_groups(labels, plan, group_paths, cfg.segment(), stack.source)
+    else:
+        cells, record = find_cells(stack, labels, cfg.segment(), seed, in_memory=memory,
+                                   core_voxels=cfg.block_voxels)
     labels.attrs["segmentation"] = record.to_attrs()
     log.info("%d cells; appearance %s", record.n_cells, record.appearance.describe())
     return InputCells(cells, labels, record, report)
+
+
+def plan_input_blocks(cfg: SemConfig, seed: int, stack: Stack, plan_path) -> dict:
+    """Step ``cells_plan``: the preflight (:func:`check_input`), then the block plan of the input
+    (:func:`~tangle.sem.plan_blocks`: gains, appearance, thresholds, block grid) written to
+    ``plan_path``; returns a summary for provenance."""
+    report = check_input(cfg, seed, stack)
+    plan = plan_blocks(stack, cfg.segment(), core_voxels=cfg.block_voxels, seed=seed)
+    save_plan(plan, plan_path)
+    log.info("block plan: %d blocks of %d^3 voxels (halo %s voxels); appearance %s", len(plan.cores),
+             plan.core_voxels, list(plan.halo), plan.appearance.describe())
+    return {"blocks": len(plan.cores), "preflight": report.as_dict(), "appearance": plan.appearance.as_dict()}
+
+
+def segment_input_group(cfg: SemConfig, stack: Stack, plan_path, group: int, path) -> int:
+    """Step ``cells_group``: the cells of the blocks of group ``group`` of ``block_jobs``
+    (:func:`~tangle.sem.write_cell_group`) into the Zarr group ``path``; returns their number."""
+    plan = load_plan(plan_path)
+    found = write_cell_group(stack, plan, cfg.segment(), group, cfg.block_jobs, path)
+    log.info("group %d of %d: %d cells in blocks %s", group, cfg.block_jobs, found,
+             group_range(len(plan.cores), group, cfg.block_jobs))
+    return found
 
 
 def open_labels(path: str | Path) -> tuple[zarr.Array, SegmentationRecord]:
@@ -437,12 +504,20 @@ class BranchTables:
     appearance: dict
 
 
-def branch_tables(cfg: SemConfig, stack: Stack, labels_path, model: BondModel, mesh_dir) -> BranchTables:
+def branch_tables(cfg: SemConfig, stack: Stack, labels_path, model: BondModel | None, mesh_dir,
+                  chain_path=None, geometry_paths=()) -> BranchTables:
     """Contacts, bonds, branches, meshes (written to ``mesh_dir``), hull penetrations and
-    coordination numbers of the cells of step ``cells``."""
+    coordination numbers of the cells of step ``cells``: in this job, or, with ``block_jobs`` > 1,
+    from the chain of step ``bonds`` (``chain_path``) and the branch geometries of the groups of
+    step ``geometry_group`` (``geometry_paths``; ``model`` is then not used)."""
     labels, record = open_labels(labels_path)
-    memory = in_memory(cfg, stack)
-    found = analyse_labels(labels, stack, record, model, cfg.reach_um, cfg.geometry, in_memory=memory)
+    if chain_path is None:
+        found = analyse_labels(labels, stack, record, model, cfg.reach_um, cfg.geometry,
+                               in_memory=in_memory(cfg, stack), core_voxels=cfg.block_voxels)
+    else:
+        chain, _ = load_chain(chain_path, labels)
+        geoms = read_geometry_groups(geometry_paths, chain, cfg.geometry)
+        found = with_coordination(chain, geoms, cfg.geometry)
     write_meshes(found.geoms, mesh_dir)
     res = found.chain
     note = ""
@@ -460,6 +535,76 @@ def branch_tables(cfg: SemConfig, stack: Stack, labels_path, model: BondModel, m
         cell_branches=pd.DataFrame({"label": res.shapes["label"], "branch": res.branch}),
         bonds=res.bonds, branches=found.table, penetrations=penetration_table(found),
         coordination=coordination, note=note, appearance=record.appearance.as_dict())
+
+
+def contacts_input_group(cfg: SemConfig, stack: Stack, labels_path, group: int, path) -> None:
+    """Step ``contacts_group``: the moment and contact face sums of the blocks of group ``group``
+    of ``block_jobs`` (:func:`~tangle.sem.write_contact_group`), written to ``path``."""
+    labels, record = open_labels(labels_path)
+    write_contact_group(labels, stack.data, record, stack.voxel_um, cfg.reach_um, cfg.block_voxels, group,
+                        cfg.block_jobs, path)
+
+
+def bonds_input(cfg: SemConfig, stack: Stack, labels_path, model: BondModel, group_paths,
+                chain_path) -> dict:
+    """Step ``bonds``: cell shapes and contacts merged from the contact groups, bud-scar rings,
+    bonds and branches (:func:`~tangle.sem.chain_from_groups`), written to ``chain_path``;
+    returns a summary for provenance."""
+    labels, record = open_labels(labels_path)
+    chain, box = chain_from_groups(group_paths, labels, stack.data, record, stack.voxel_um, model,
+                                   cfg.block_voxels)
+    save_chain(chain, box, chain_path)
+    log.info("%d cells, %d contacts, %d bonds", len(chain.shapes), len(chain.pairs), len(chain.bonds))
+    return {"cells": len(chain.shapes), "contacts": len(chain.pairs), "bonds": len(chain.bonds)}
+
+
+def geometry_input_group(cfg: SemConfig, labels_path, chain_path, group: int, path) -> int:
+    """Step ``geometry_group``: the surfaces, hulls and alpha shapes of group ``group``'s share of
+    the kept branches (:func:`~tangle.sem.write_geometry_group`), pickled to ``path``."""
+    labels, _ = open_labels(labels_path)
+    chain, box = load_chain(chain_path, labels)
+    voxel = labels.attrs["voxel_um"]
+    n = write_geometry_group(labels, chain, box, voxel, cfg.geometry, group, cfg.block_jobs, path)
+    log.info("group %d of %d: %d branch geometries", group, cfg.block_jobs, n)
+    return n
+
+
+# ---- planning the blockwise chain ---------------------------------------------------------------
+PLAN_SHAPES_VOXELS = (2048, 4000)
+
+
+def input_shape(cfg: SemConfig, stack_path=None) -> tuple[tuple[int, int, int], float]:
+    """The shape (voxels) and the smallest voxel size (um) of the input: from the config for the
+    synthetic stack (which need not exist yet), else from the header of the user's file."""
+    if cfg.synthetic_input:
+        n = int(round(cfg.side_um / cfg.synthetic_voxel_um))
+        return (n, n, n), float(cfg.synthetic_voxel_um)
+    stack = open_input(cfg, stack_path)
+    return tuple(int(s) for s in stack.shape), float(np.min(stack.voxel_um))
+
+
+def plan_report(cfg: SemConfig, shape, voxel_um: float) -> str:
+    """Markdown: the jobs, memory and time of every stage of the blockwise chain on the input with
+    ``block_jobs`` jobs, and the projected wall time of the input and of cubes of
+    :data:`PLAN_SHAPES_VOXELS` voxels on ``plan_cores`` cores (:mod:`tangle.sem.job_plan`)."""
+    stages = plan_stages(shape, voxel_um, cfg.block_voxels, cfg.block_jobs)
+    lines = [f"# Plan of the blockwise SEM chain: {'x'.join(map(str, shape))} voxels of {voxel_um:g} um, "
+             f"blocks of {cfg.block_voxels}^3, {cfg.block_jobs} jobs per stage", "",
+             f"Per-voxel and per-cell costs measured on one core ({MEASURED.source}); a job's "
+             "resources in the workflow are twice these plus 1 GB and 10 minutes.", "",
+             "| stage | jobs | seconds per job | peak MB per job |", "| --- | --- | --- | --- |"]
+    lines += [f"| {s.stage} | {s.jobs} | {s.seconds_per_job:.0f} | {s.mem_mb:.0f} |" for s in stages]
+    for cores in sorted({1, *cfg.plan_cores}):
+        wall = projected_wall_seconds(plan_stages(shape, voxel_um, cfg.block_voxels, max(cores, 1)), cores)
+        lines.append(f"\nOn {cores} cores, one job per core: about {wall / 3600:.2f} h.")
+    cubes = {f"{n}^3 at {voxel_um:g} um": (n, n, n) for n in PLAN_SHAPES_VOXELS}
+    table = projection_table(cubes, voxel_um, cfg.block_voxels, list(cfg.plan_cores))
+    lines += ["", "## Larger cubes (cells of the same size in voxels)", "",
+              "| stack | cores | wall (h) | one core (h) | peak MB per job |",
+              "| --- | --- | --- | --- | --- |"]
+    lines += [f"| {r.stack} | {r.cores} | {r.wall_hours:.2f} | {r.serial_hours:.1f} | "
+              f"{r.peak_mb_per_job:.0f} |" for r in table.itertuples()]
+    return "\n".join(lines) + "\n"
 
 
 # ---- quality, accuracy, paper rows ----------------------------------------------------------------

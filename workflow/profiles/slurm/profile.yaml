@@ -11,9 +11,12 @@ latency-wait: 60
 retries: 1
 show-failed-logs: true
 rerun-incomplete: true
-# Stacks larger than memory (sem.max_in_memory_voxels) take longer than sem_branches' 60 min: the
-# chain on one synthetic 1024^3 stack took 69 min on one core with a peak of 3.8 GB
-# (benchmarks/results/sem.md). Raise the limit here or with --set-resources on the command line:
+# Stacks larger than memory (sem.max_in_memory_voxels): set sem.block_jobs to fan the blockwise
+# chain out into that many one-core group jobs per stage (sem_cells_group, sem_contacts_group,
+# sem_geometry_group); their mem_mb and runtime come from tangle.sem.job_plan on the stack's block
+# plan (twice the measured cost, plus 1 GB and 10 min), and `snakemake sem_plan` prints them with
+# the projected wall time. With sem.block_jobs: 1 the chain runs inside sem_cells and sem_branches,
+# which then take longer than their 60 min on a large stack: raise it here or on the command line:
 # set-resources:
 #   sem_branches:
 #     runtime: 240

@@ -1,0 +1,186 @@
+"""The blockwise SEM chain as group jobs through Snakemake: one job on one core against J group
+jobs per stage on C cores, on the same synthetic stack, in one benchmark run.
+
+Run as ``python benchmarks/bench_sem_jobs.py [--side-voxels 512] [--runs 1:1,4:2] [--output F]``:
+one copy of the workflow per run in a scratch folder, each first builds the synthetic stack and
+the bond model (untimed, the same seeded files in all), then ``snakemake sem_branches`` is timed
+with ``sem.block_jobs: J`` on C cores for every ``J:C`` of ``--runs`` (every stack blockwise:
+``max_in_memory_voxels: 0``). Writes ``benchmarks/results/sem_jobs.md`` (or ``F``): wall times and
+their ratios to the first run, every job's seconds and peak memory (Snakemake's benchmark files),
+whether each run's tables and meshes are byte-identical to the first's, the per-voxel costs that
+``tangle.sem.job_plan`` uses (from the run with the most jobs), and the machine's load average
+before and after each timed run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import filecmp
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import pandas as pd
+
+from tangle.sem.job_plan import StageCosts, plan_stages, projection_table
+
+REPO = Path(__file__).resolve().parents[1]
+RESULTS = REPO / "benchmarks" / "results" / "sem_jobs.md"
+SEM_RESULTS = REPO / "benchmarks" / "results" / "sem.md"  # gets the projection section
+JOBS_SECTION = ("<!-- group jobs: written by bench_sem_jobs.py -->", "<!-- end of group jobs -->")
+CORE = 192  # sem.block_voxels of config/config.yaml
+TABLES = ("sem/cells.csv", "sem/cell_branches.csv", "sem/bonds.csv", "sem/branches.csv",
+          "sem/penetrations.csv",
+          "figures/fig2/panel_f_coordination.csv", "sem/labels.tif")
+
+
+def load() -> str:
+    return ", ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def workflow_copy(dest: Path, side_voxels: int, voxel_um: float, block_jobs: int) -> Path:
+    dest.mkdir(parents=True)
+    for name in ("Snakefile", "workflow", "config"):
+        src = REPO / name
+        (shutil.copytree if src.is_dir() else shutil.copy2)(src, dest / name)
+    (dest / "bench.yaml").write_text(
+        f"sem:\n  side_um: {side_voxels * voxel_um}\n  synthetic_voxel_um: {voxel_um}\n"
+        f"  max_in_memory_voxels: 0\n  block_jobs: {block_jobs}\n")
+    return dest
+
+
+def snakemake(workdir: Path, target: str, cores: int) -> float:
+    t0 = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-m", "snakemake", target, "--cores", str(cores), "--configfile",
+                           "config/config.yaml", "bench.yaml"], cwd=workdir, capture_output=True, text=True)
+    if proc.returncode:
+        raise RuntimeError(f"{target} in {workdir} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+    return time.perf_counter() - t0
+
+
+def job_table(workdir: Path, after: float) -> pd.DataFrame:
+    """Seconds and peak RSS of every job the timed run made (benchmark files written after ``after``)."""
+    rows = []
+    for tsv in sorted((workdir / "results" / "benchmarks").glob("*.tsv")):
+        if tsv.stat().st_mtime < after:
+            continue
+        b = pd.read_csv(tsv, sep="\t")
+        rows.append({"job": tsv.stem, "seconds": float(b["s"].iloc[0]),
+                     "peak_mb": float(b["max_rss"].iloc[0])})
+    return pd.DataFrame(rows)
+
+
+def measured_costs(jobs: pd.DataFrame, side_voxels: int, voxel_um: float, cells: int) -> StageCosts:
+    """The per-voxel and per-cell costs of :mod:`tangle.sem.job_plan` from the jobs of a fanned-out
+    run (job start-up included, as a cluster pays it), divided by the counts that model multiplies
+    them with (its stages at unit costs)."""
+    density = cells / (side_voxels * voxel_um) ** 3
+    unit = StageCosts(1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, density, "unit costs")
+    _, cells_stage, merge, contacts, bonds, _ = plan_stages((side_voxels,) * 3, voxel_um, CORE, 1, costs=unit)
+
+    def rule(name, column="seconds", how="sum"):
+        rows = jobs.loc[jobs.job.str.fullmatch(name), column]
+        return float(getattr(rows, how)())
+
+    return StageCosts(
+        plan_s=rule("sem_cells_plan"),
+        cells_ns=rule(r"sem_cells_group_\d+") / cells_stage.seconds_per_job,
+        contacts_ns=rule(r"sem_contacts_group_\d+") / contacts.seconds_per_job,
+        cells_merge_ns=rule("sem_cells") / merge.seconds_per_job,
+        bonds_ns=rule("sem_bonds") / bonds.seconds_per_job,
+        geometry_ms_per_cell=rule(r"sem_geometry_group_\d+") / cells * 1e3,
+        block_bytes_per_voxel=rule(r"sem_cells_group_\d+", "peak_mb", "max") / cells_stage.mem_mb,
+        geometry_peak_mb=rule(r"sem_geometry_group_\d+", "peak_mb", "max"),
+        cells_per_um3=density,
+        source="benchmarks/results/sem_jobs.md",
+    )
+
+
+def write_sem_section(lines: list[str]) -> None:
+    """Put the group-job summary and projections into ``sem.md`` between :data:`JOBS_SECTION`'s
+    markers (bench_sem.py keeps them)."""
+    begin, end = JOBS_SECTION
+    block = "\n".join([begin, *lines, end])
+    text = SEM_RESULTS.read_text() if SEM_RESULTS.is_file() else "# SEM pipeline benchmark\n"
+    if begin in text:
+        head, rest = text.split(begin, 1)
+        text = head + block + rest.split(end, 1)[1]
+    else:
+        text = text.rstrip("\n") + "\n\n" + block + "\n"
+    SEM_RESULTS.write_text(text)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--side-voxels", type=int, default=512)
+    ap.add_argument("--voxel-um", type=float, default=0.25)
+    ap.add_argument("--runs", default="1:1,4:2",
+                    help="block_jobs:cores of each timed run; the first is the reference of the ratios")
+    ap.add_argument("--output", type=Path, default=RESULTS)
+    args = ap.parse_args()
+    plan = [tuple(int(x) for x in run.split(":")) for run in args.runs.split(",")]
+    scratch = Path(tempfile.mkdtemp(prefix="bench_sem_jobs_"))
+    runs = {}
+    for k, (jobs, cores) in enumerate(plan):
+        name = f"{jobs} job{'s' * (jobs > 1)}, {cores} core{'s' * (cores > 1)}"
+        work = workflow_copy(scratch / f"run{k}", args.side_voxels, args.voxel_um, jobs)
+        snakemake(work, "sem_calibrate", 2)  # the stack and the bond model, untimed
+        before, start = load(), time.time()
+        wall = snakemake(work, "sem_branches", cores)
+        runs[name] = {"work": work, "wall": wall, "load": (before, load()),
+                      "jobs": job_table(work, start)}
+        print(f"{name}: {wall:.1f} s (load {before} -> {load()})", flush=True)
+    ref = next(iter(runs.values()))
+    fan = max(runs.values(), key=lambda r: len(r["jobs"]))  # the costs come from the most jobs
+    lines = [f"# The blockwise SEM chain as group jobs: {args.side_voxels}^3 voxels of {args.voxel_um} um",
+             "", f"`python benchmarks/bench_sem_jobs.py --side-voxels {args.side_voxels} --runs "
+             f"{args.runs}`; `snakemake sem_branches` after the stack and the bond model were built; "
+             f"blocks of {CORE}^3 voxels; machine: 2 cores, nothing else running.", "",
+             "| run (block_jobs, cores) | wall (s) | / first run | sum of job seconds | load before "
+             "| after |",
+             "| --- | --- | --- | --- | --- | --- |"]
+    for name, r in runs.items():
+        lines.append(f"| {name} | {r['wall']:.1f} | {r['wall'] / ref['wall']:.3f} | "
+                     f"{r['jobs'].seconds.sum():.1f} | {r['load'][0]} | {r['load'][1]} |")
+    lines.append("")
+    a = ref["work"] / "results"
+    for name, r in list(runs.items())[1:]:
+        b = r["work"] / "results"
+        same = [t for t in TABLES if filecmp.cmp(a / t, b / t, shallow=False)]
+        meshes = [p.name for p in (a / "sem/meshes").glob("*.ply")]
+        same_meshes = filecmp.cmpfiles(a / "sem/meshes", b / "sem/meshes", meshes, shallow=False)[0]
+        lines += [f"'{name}' against the first run: byte-identical tables {len(same)} of {len(TABLES)} "
+                  f"({', '.join(same)}); meshes {len(same_meshes)} of {len(meshes)}.", ""]
+    cells = len(pd.read_csv(fan["work"] / "results" / "sem" / "cells.csv"))
+    costs = measured_costs(fan["jobs"], args.side_voxels, args.voxel_um, cells)
+    cubes = {f"{args.side_voxels}^3": (args.side_voxels,) * 3,
+             "800^3 (the paper's 4000^3 cube of 50 nm binned 5x)": (800,) * 3,
+             "1024^3": (1024,) * 3, "2048^3": (2048,) * 3, "4000^3": (4000,) * 3}
+    summary = [f"## The blockwise chain as group jobs, and projections (`bench_sem_jobs.py`, "
+               f"{args.side_voxels}^3)", "", *lines[2:]]
+    projection = [
+        "### Per-block costs for tangle.sem.job_plan (one core per job, start-up included)", "",
+        "```", repr(costs), "```", "",
+        f"### Projected wall time at {args.voxel_um} um voxels (tangle.sem.job_plan, these costs)", "",
+        "Assumptions: the costs above (one core per job, the measurement stack's cell density and "
+        "look), one job per core and stage, every block counted whole, the plan and the merges one "
+        "after another on one core, no file-system contention between jobs.", "",
+        projection_table(cubes, args.voxel_um, CORE, [1, 2, 16, 64, 256], costs).to_markdown(
+            index=False, floatfmt=".2f"), ""]
+    lines += projection
+    if args.output == RESULTS:
+        write_sem_section(summary + projection)
+    for name, r in runs.items():
+        lines += [f"## Jobs of the run '{name}' (Snakemake benchmark files)", "",
+                  r["jobs"].to_markdown(index=False, floatfmt=".1f"), ""]
+    args.output.write_text("\n".join(lines))
+    print("\n".join(lines))
+    shutil.rmtree(scratch)
+
+
+if __name__ == "__main__":
+    main()

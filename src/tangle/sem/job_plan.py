@@ -1,0 +1,123 @@
+"""What the blockwise SEM chain costs before it runs: jobs, memory and run time per job, and the
+projected wall time of a stack on a number of cores, from per-block costs measured by
+``benchmarks/bench_sem_jobs.py`` (one core per job). The workflow's group-job resources (memory and
+Slurm run time) and the ``sem_plan`` target use it.
+
+The model: the block plan costs a fixed time (four sample blocks and the central block settle the
+thresholds and the look, whatever the stack's size); a stage's block jobs cost their blocks'
+voxels (a block with its halo for the cells, the core for shapes and contacts; every block counted
+whole) times the measured cost per voxel, its merge the stack's voxels times the merge cost per
+voxel; branch geometry costs the cells (the stack's volume times the cell density) times the
+measured cost per cell. Jobs of a stage run ``cores`` at a time, the stages and merges one after
+another; file-system contention between many jobs is not modelled.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+
+@dataclass(frozen=True)
+class StageCosts:
+    """Measured one-core costs: seconds of the block plan (``plan_s``: preflight, drift gains,
+    look and thresholds; taken as fixed, since its sample blocks are), nanoseconds per voxel (of a
+    block with its halo for ``cells``, of a block core for ``contacts``, of the stack for the
+    merges), milliseconds per cell for the
+    branch ``geometry``, peak bytes per voxel of a block with its halo, the peak of a geometry job,
+    the cell density (cells per um^3) of the measurement stack, and where the numbers come from."""
+
+    plan_s: float
+    cells_ns: float
+    contacts_ns: float
+    cells_merge_ns: float
+    bonds_ns: float
+    geometry_ms_per_cell: float
+    block_bytes_per_voxel: float
+    geometry_peak_mb: float
+    cells_per_um3: float
+    source: str
+
+
+# benchmarks/results/sem_jobs.md: `bench_sem_jobs.py --side-voxels 512 --runs 1:1,4:2` on an idle
+# two-core machine (a synthetic 512^3 stack of 0.25 um voxels, 7935 cells, blocks of 192^3),
+# from the Snakemake benchmark files of its four-job run, job start-up included
+MEASURED = StageCosts(
+    plan_s=70.2,
+    cells_ns=608.2,
+    contacts_ns=428.0,
+    cells_merge_ns=288.1,
+    bonds_ns=51.3,
+    geometry_ms_per_cell=15.73,
+    block_bytes_per_voxel=38.6,
+    geometry_peak_mb=844.7,
+    cells_per_um3=7935 / 128.0**3,
+    source="benchmarks/results/sem_jobs.md",
+)
+
+
+@dataclass(frozen=True)
+class StagePlan:
+    """One stage of the chain: its jobs, the largest job's seconds and peak memory (MB)."""
+
+    stage: str
+    jobs: int
+    seconds_per_job: float
+    mem_mb: float
+
+
+def _blocks(shape, core: int):
+    return [len(range(0, int(s), core)) for s in shape]
+
+
+def plan_stages(shape, voxel_um: float, core_voxels: int, block_jobs: int, halo_um: float = 14.0,
+                costs: StageCosts = MEASURED) -> list[StagePlan]:
+    """The stages of the blockwise chain of a stack of ``shape`` voxels of ``voxel_um`` (um) in
+    blocks of ``core_voxels`` and ``block_jobs`` jobs per fanned-out stage."""
+    if block_jobs < 1 or core_voxels < 16 or not voxel_um > 0:
+        raise ValueError(f"block_jobs={block_jobs} (>= 1), core_voxels={core_voxels} (>= 16) and "
+                         f"voxel_um={voxel_um} (> 0) out of range")
+    n_blocks = int(np.prod(_blocks(shape, core_voxels)))
+    per_job = math.ceil(n_blocks / block_jobs)
+    jobs = min(block_jobs, n_blocks)
+    halo = math.ceil(halo_um / voxel_um)
+    with_halo = float(min(core_voxels + 2 * halo, max(shape))) ** 3
+    voxels = float(np.prod(shape, dtype=np.float64))
+    cells = voxels * voxel_um**3 * costs.cells_per_um3
+    block_mb = with_halo * costs.block_bytes_per_voxel / 1e6
+    return [
+        StagePlan("cells: block plan", 1, costs.plan_s, block_mb),
+        StagePlan("cells: block groups", jobs, per_job * with_halo * costs.cells_ns * 1e-9, block_mb),
+        StagePlan("cells: merge and per-cell table", 1, voxels * costs.cells_merge_ns * 1e-9, block_mb),
+        StagePlan("shapes and contacts: block groups", jobs,
+                  per_job * float(core_voxels) ** 3 * costs.contacts_ns * 1e-9, block_mb),
+        StagePlan("bud-scar rings, bonds, branches", 1, voxels * costs.bonds_ns * 1e-9, block_mb),
+        StagePlan("branch geometry: branch groups", block_jobs,
+                  cells / block_jobs * costs.geometry_ms_per_cell * 1e-3, costs.geometry_peak_mb),
+    ]
+
+
+def projected_wall_seconds(stages: list[StagePlan], cores: int) -> float:
+    """Wall time of the stages on ``cores`` cores: each stage's jobs ``cores`` at a time."""
+    if cores < 1:
+        raise ValueError(f"cores={cores} must be >= 1")
+    return float(sum(math.ceil(s.jobs / cores) * s.seconds_per_job for s in stages))
+
+
+def projection_table(shapes: dict[str, tuple[int, int, int]], voxel_um: float, core_voxels: int,
+                     cores: list[int], costs: StageCosts = MEASURED) -> pd.DataFrame:
+    """Projected wall time (hours) of every stack of ``shapes`` (name -> shape) on every number of
+    ``cores``, one job per core and stage, and the peak memory per job (MB)."""
+    rows = []
+    for name, shape in shapes.items():
+        for n in cores:
+            stages = plan_stages(shape, voxel_um, core_voxels, n, costs=costs)
+            rows.append({"stack": name, "cores": n, "jobs_per_stage": n,
+                         "wall_hours": projected_wall_seconds(stages, n) / 3600.0,
+                         "serial_hours": projected_wall_seconds(plan_stages(shape, voxel_um, core_voxels, 1,
+                                                                            costs=costs), 1) / 3600.0,
+                         "peak_mb_per_job": max(s.mem_mb for s in stages)})
+    return pd.DataFrame(rows)

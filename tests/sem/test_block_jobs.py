@@ -1,0 +1,167 @@
+"""The blockwise chain split into group jobs (tangle.sem.block_jobs) against the one-process
+blockwise path: bit-identical labels, shapes, contacts, bonds, branches and geometry for any number
+of groups, at two block sizes; the merges refuse groups that miss, repeat or half-write blocks."""
+
+import numpy as np
+import pandas as pd
+import pytest
+import zarr
+from hypothesis import given
+from hypothesis import strategies as st
+
+from tangle.sem.analysis import analyse_labels, find_cells, with_coordination
+from tangle.sem.block_jobs import (
+    chain_from_groups,
+    geometry_share,
+    group_range,
+    load_chain,
+    load_plan,
+    merge_cell_groups,
+    read_geometry_groups,
+    save_chain,
+    save_plan,
+    weighted_groups,
+    write_cell_group,
+    write_contact_group,
+    write_geometry_group,
+)
+from tangle.sem.blocks import plan_blocks
+from tangle.sem.branches import BranchGeometryParams, kept_branches
+from tangle.sem.chain import ChainParams, SegmentationRecord, calibrate
+from tangle.sem.segment import SegmentParams
+from tangle.sem.stack_io import create_zarr, read_stack
+
+GEOMETRY = BranchGeometryParams(min_branch_cells=3)
+PARAMS = ChainParams(SegmentParams(marker_depth_um=0.5))
+
+
+@given(st.integers(0, 300), st.integers(1, 40))
+def test_groups_split_the_items_into_consecutive_runs(n, groups):
+    runs = [group_range(n, g, groups) for g in range(groups)]
+    assert [i for r in runs for i in r] == list(range(n))
+    assert max(len(r) for r in runs) - min(len(r) for r in runs) <= 1
+
+
+@given(st.lists(st.integers(0, 50), max_size=60), st.integers(1, 12))
+def test_weighted_groups_are_consecutive_and_balanced(weights, groups):
+    parts = weighted_groups(weights, groups)
+    assert [i for p in parts for i in p.tolist()] == list(range(len(weights)))
+    w = np.asarray(weights, dtype=float)
+    share = w.sum() / groups
+    for p in parts:  # a group ends once its running total passes its share: over by < one item
+        assert w[p].sum() <= share + (w.max() if len(w) else 0) + 1e-9
+
+
+def test_group_arguments_are_checked():
+    with pytest.raises(ValueError, match="n_groups=0"):
+        group_range(5, 0, 0)
+    with pytest.raises(ValueError, match=r"group=3 must be in 0\.\.2"):
+        group_range(5, 3, 3)
+
+
+@pytest.fixture(scope="module")
+def model(toy_training):
+    return calibrate(toy_training, PARAMS)
+
+
+@pytest.fixture(scope="module")
+def stack(toy_stack, tmp_path_factory):
+    path = tmp_path_factory.mktemp("stack") / "image.zarr"
+    arr = create_zarr(path, toy_stack.image.shape, np.uint8, toy_stack.voxel_um, chunks=(16, 16, 16))
+    arr[...] = toy_stack.image
+    return read_stack(path)
+
+
+def _one_process(stack, model, core, folder):
+    labels = create_zarr(folder / "labels.zarr", stack.shape, np.int32, stack.voxel_um, chunks=(16, 16, 16))
+    _, record = find_cells(stack, labels, PARAMS.segment, in_memory=False, core_voxels=core)
+    found = analyse_labels(labels, stack, record, model, PARAMS.reach_um, GEOMETRY, in_memory=False,
+                           core_voxels=core)
+    return np.asarray(labels[...]), record, found
+
+
+def _in_groups(stack, model, core, groups, folder):
+    """The chain as the workflow's group jobs run it, every stage split into ``groups`` groups,
+    each stage's files written and read back as separate jobs would."""
+    plan_path = folder / "plan.json"
+    save_plan(plan_blocks(stack, PARAMS.segment, core_voxels=core), plan_path)
+    plan = load_plan(plan_path)
+    cells = [folder / f"cells_{g}.zarr" for g in range(groups)]
+    for g, path in enumerate(cells):
+        write_cell_group(stack, plan, PARAMS.segment, g, groups, path)
+    labels = create_zarr(folder / "labels.zarr", stack.shape, np.int32, stack.voxel_um, chunks=(16, 16, 16))
+    n = merge_cell_groups(labels, plan, cells)
+    record = SegmentationRecord(n, PARAMS.segment.smooth_um, plan.low, plan.high, plan.gains, plan.appearance)
+    contacts = [folder / f"contacts_{g}.npz" for g in range(groups)]
+    for g, path in enumerate(contacts):
+        write_contact_group(labels, stack.data, record, stack.voxel_um, PARAMS.reach_um, core, g, groups,
+                            path)
+    chain, box = chain_from_groups(contacts, labels, stack.data, record, stack.voxel_um, model, core)
+    save_chain(chain, box, folder / "chain.pkl")
+    chain, box = load_chain(folder / "chain.pkl", labels)
+    geometry = [folder / f"geometry_{g}.pkl" for g in range(groups)]
+    for g, path in enumerate(geometry):
+        write_geometry_group(labels, chain, box, stack.voxel_um, GEOMETRY, g, groups, path)
+    geoms = read_geometry_groups(geometry, chain, GEOMETRY)
+    return np.asarray(labels[...]), record, with_coordination(chain, geoms, GEOMETRY), (plan, cells, contacts)
+
+
+@pytest.mark.parametrize("core", [16, 24])
+def test_any_number_of_groups_gives_the_one_process_results_bit_for_bit(stack, model, core, tmp_path):
+    want_labels, want_record, want = _one_process(stack, model, core, tmp_path)
+    n_blocks = int(np.prod([-(-s // core) for s in stack.shape]))
+    assert n_blocks >= 8 and want.coordinated and len(want.geoms) >= 3
+    for groups in (1, 3, n_blocks + 2):  # one job, a few, and more jobs than blocks (some empty)
+        folder = tmp_path / f"g{groups}"
+        folder.mkdir()
+        labels, record, got, _ = _in_groups(stack, model, core, groups, folder)
+        np.testing.assert_array_equal(labels, want_labels)
+        assert record == want_record
+        for name in ("shapes", "pairs", "bonds"):
+            pd.testing.assert_frame_equal(getattr(got.chain, name), getattr(want.chain, name))
+        np.testing.assert_array_equal(got.chain.branch, want.chain.branch)
+        pd.testing.assert_frame_equal(got.table, want.table)
+        np.testing.assert_array_equal(got.penetrates, want.penetrates)
+        for g, w in zip(got.geoms, want.geoms, strict=True):
+            np.testing.assert_array_equal(g.mesh.vertices, w.mesh.vertices)
+
+
+def test_merges_refuse_missing_repeated_or_half_written_groups(stack, model, tmp_path):
+    _, _, found, (plan, cells, contacts) = _in_groups(stack, model, 24, 3, tmp_path)
+    out = np.zeros(plan.shape, dtype=np.int32)
+    with pytest.raises(ValueError, match=r"cover \d+ of 27 blocks \(missing \["):
+        merge_cell_groups(out, plan, cells[:2])
+    with pytest.raises(ValueError, match="some twice"):
+        merge_cell_groups(out, plan, [cells[0], cells[0], cells[1], cells[2]])
+    zarr.open_group(str(cells[1]), mode="a").attrs["complete"] = False  # as a job killed mid-write
+    with pytest.raises(ValueError, match=r"cells_1.zarr is incomplete \(its job was interrupted\): rerun it"):
+        merge_cell_groups(out, plan, cells)
+    labels = zarr.open_array(str(tmp_path / "labels.zarr"), mode="r")
+    record = SegmentationRecord(int(labels[...].max()), 0.2, plan.low, plan.high, plan.gains, plan.appearance)
+    with pytest.raises(ValueError, match="blocks groups"):
+        chain_from_groups(contacts[::-1], labels, stack.data, record, stack.voxel_um, model, 24)
+    kept = kept_branches(found.chain.branch, GEOMETRY)
+    shares = [geometry_share(found.chain.branch, GEOMETRY, g, 2) for g in range(2)]
+    np.testing.assert_array_equal(np.concatenate(shares), kept)
+    (tmp_path / "plan.json").write_text("{}")
+    with pytest.raises(ValueError, match="plan.json is not a block plan written by tangle"):
+        load_plan(tmp_path / "plan.json")
+
+
+def test_the_job_plan_adds_its_stages_and_divides_the_fanned_out_ones_by_the_cores():
+    from tangle.sem.job_plan import MEASURED, plan_stages, projected_wall_seconds
+
+    shape = (512, 512, 512)
+    one = plan_stages(shape, 0.25, 192, 1)
+    many = plan_stages(shape, 0.25, 192, 27)
+    # 27 blocks of 192^3 (+ a 56-voxel halo, clipped to the stack): one job per block
+    assert [s.jobs for s in many] == [1, 27, 1, 27, 1, 27]
+    assert one[1].seconds_per_job == pytest.approx(27 * 304**3 * MEASURED.cells_ns * 1e-9)
+    assert many[1].seconds_per_job == pytest.approx(one[1].seconds_per_job / 27)
+    serial = projected_wall_seconds(one, 1)
+    assert serial == pytest.approx(sum(s.seconds_per_job for s in one))
+    merges = sum(one[k].seconds_per_job for k in (0, 2, 4))  # the plan and the two merges
+    assert projected_wall_seconds(many, 27) == pytest.approx(merges + (serial - merges) / 27)
+    assert projected_wall_seconds(many, 10) == pytest.approx(merges + 3 * (serial - merges) / 27)
+    with pytest.raises(ValueError, match="block_jobs=0"):
+        plan_stages(shape, 0.25, 192, 0)
