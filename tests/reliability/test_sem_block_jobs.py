@@ -56,6 +56,12 @@ def test_the_fanned_out_chain_equals_the_one_job_chain_byte_for_byte(tmp_path, o
     assert sum(name.startswith("mesh") for name in got) >= 4
     assert [name for name in one_job if got.get(name) != one_job[name]] == []
     assert sorted(got) == sorted(one_job)
+    # the plan of this split: 3 jobs per fanned-out stage, and the projections for larger cubes
+    snakemake(workdir, "sem_plan", *ARGS[1:])
+    plan = (workdir / "results" / "sem" / "plan.md").read_text()
+    assert "| cells: block groups | 3 |" in plan and "| branch geometry: branch groups | 3 |" in plan
+    assert "| 4000^3 at 0.5 um | 256 |" in plan
+    assert (workdir / "results" / "sem" / "plan.md.provenance.json").is_file()
 
 
 def _stop_mid_run(run, rule: str, group: int, news: str) -> int:

@@ -594,12 +594,13 @@ def plan_report(cfg: SemConfig, shape, voxel_um: float) -> str:
              "resources in the workflow are twice these plus 1 GB and 10 minutes.", "",
              "| stage | jobs | seconds per job | peak MB per job |", "| --- | --- | --- | --- |"]
     lines += [f"| {s.stage} | {s.jobs} | {s.seconds_per_job:.0f} | {s.mem_mb:.0f} |" for s in stages]
-    for cores in sorted({1, *cfg.plan_cores}):
-        wall = projected_wall_seconds(plan_stages(shape, voxel_um, cfg.block_voxels, max(cores, 1)), cores)
-        lines.append(f"\nOn {cores} cores, one job per core: about {wall / 3600:.2f} h.")
+    walls = [(c, projected_wall_seconds(plan_stages(shape, voxel_um, cfg.block_voxels, c), c))
+             for c in sorted({1, *cfg.plan_cores})]
+    lines += ["", "Projected wall time of the input, one job per core and stage: "
+              + "; ".join(f"{c} core{'s' * (c > 1)} {w / 3600:.2f} h" for c, w in walls) + "."]
     cubes = {f"{n}^3 at {voxel_um:g} um": (n, n, n) for n in PLAN_SHAPES_VOXELS}
     table = projection_table(cubes, voxel_um, cfg.block_voxels, list(cfg.plan_cores))
-    lines += ["", "## Larger cubes (cells of the same size in voxels)", "",
+    lines += ["", "## Cubes of 2048^3 and 4000^3 voxels at the input's voxel size", "",
               "| stack | cores | wall (h) | one core (h) | peak MB per job |",
               "| --- | --- | --- | --- | --- |"]
     lines += [f"| {r.stack} | {r.cores} | {r.wall_hours:.2f} | {r.serial_hours:.1f} | "
