@@ -1,7 +1,7 @@
 """The blockwise SEM chain fanned out into group jobs (``sem.block_jobs``) through the command
 line: its tables, labels and meshes equal the one-job chain's byte for byte; a group job killed
-mid-run is retried alone (``--retries 1``) and a run stopped by Ctrl-C mid-stage resumes, with the
-plain command, with only the groups that had not finished."""
+mid-run is retried alone (``--retries 1``) and a run killed mid-stage (Snakemake and the job it ran,
+kill -9) resumes, with the plain command, with only the groups that had not finished."""
 
 from __future__ import annotations
 
@@ -81,15 +81,18 @@ def test_a_killed_group_job_is_retried_alone_and_an_interrupted_run_resumes_with
     run = background(workdir, *ARGS, "--retries", "1")
     os.kill(_stop_mid_run(run, "sem_cells_group", 1, "segmentation blocks of group 1: 0/"), signal.SIGKILL)
     job = _stop_mid_run(run, "sem_geometry_group", 1, "branch surfaces: 0/")
-    os.killpg(run.proc.pid, signal.SIGINT)  # Ctrl-C: the job is in Snakemake's process group
-    os.kill(job, signal.SIGCONT)
+    run.signal(signal.SIGKILL)  # the main Snakemake dies (kill -9, a lost login node) ...
+    os.kill(job, signal.SIGKILL)  # ... and so does the job it was running (a lost compute node)
     rc, out = run.finish()
     assert rc != 0, out[-3000:]
-    # the killed job ran twice, its neighbours once; the run went on to the geometry stage
+    # the killed cells job ran twice, its neighbours once; the run went on to the geometry stage
     assert out.count("Cells of block group 1") == 2 and out.count("Cells of block group 0") == 1, out[-3000:]
     assert "Trying to restart job" in out
-    left = planned_jobs(workdir, *ARGS)
-    assert left == {"sem_geometry_group": 2, "sem_branches": 1}, left  # groups 1 and 2, the merge
+    blocks = workdir / "results" / "sem" / "blocks"
+    unfinished = [g for g in range(3) if not (blocks / f"geometry_{g}.pkl").exists()]
+    assert 1 in unfinished
+    left = planned_jobs(workdir, *ARGS)  # only the unfinished geometry groups and the last merge
+    assert left == {"sem_geometry_group": len(unfinished), "sem_branches": 1}, left
     snakemake(workdir, *ARGS)  # the plain command
     got = outputs(workdir)
     assert [name for name in one_job if got.get(name) != one_job[name]] == []

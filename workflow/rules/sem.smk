@@ -1,5 +1,7 @@
 # workflow/rules/sem.smk: SEM stacks -> cells -> bonds -> branches -> coordination (Figure 2b, 2f)
 # Targets by name: sem_cells (cells only: labels, per-cell table, slice check), sem_branches.
+from tangle.workflow.sem import group_job_resource
+
 PAPER_ROWS.append("results/paper_rows/sem.csv")
 ACCURACY_TABLES.append("results/accuracy/sem.csv")
 
@@ -42,24 +44,6 @@ SEM_BRANCHES_INPUT = (
         "model": "results/sem/bond_model.pkl",
     }
 )
-
-
-def sem_group_estimate(stage, resource):
-    """A group job's ``mem_mb`` or ``runtime`` (minutes) from its stage's projected cost on the
-    block plan (:mod:`tangle.sem.job_plan`), with a margin of 2x and 1 GB or 10 minutes."""
-
-    def estimate(wildcards, input):
-        from tangle.sem.block_jobs import load_plan
-        from tangle.sem.job_plan import plan_stages
-
-        plan = load_plan(input.plan)
-        stages = plan_stages(plan.shape, min(plan.voxel_um), plan.core_voxels, len(SEM_GROUPS))
-        row = next(s for s in stages if s.stage.startswith(stage))
-        if resource == "mem_mb":
-            return int(2 * row.mem_mb + 1000)
-        return int(2 * row.seconds_per_job / 60 + 10)
-
-    return estimate
 
 
 SEM_QUALITY = expand(
@@ -215,8 +199,8 @@ if SEM_FANS_OUT:
             group=r"\d+",
         threads: 1
         resources:
-            mem_mb=sem_group_estimate("cells: block", "mem_mb"),
-            runtime=sem_group_estimate("cells: block", "runtime"),
+            mem_mb=group_job_resource("cells: block", "mem_mb", SEM_GROUPS.stop),
+            runtime=group_job_resource("cells: block", "runtime", SEM_GROUPS.stop),
         params:
             **step_params("sem", "cells_group"),
         message:
@@ -239,8 +223,8 @@ if SEM_FANS_OUT:
             group=r"\d+",
         threads: 1
         resources:
-            mem_mb=sem_group_estimate("shapes and contacts", "mem_mb"),
-            runtime=sem_group_estimate("shapes and contacts", "runtime"),
+            mem_mb=group_job_resource("shapes and contacts", "mem_mb", SEM_GROUPS.stop),
+            runtime=group_job_resource("shapes and contacts", "runtime", SEM_GROUPS.stop),
         params:
             **step_params("sem", "contacts_group"),
         message:
@@ -263,8 +247,8 @@ if SEM_FANS_OUT:
             benchmark_path("sem_bonds")
         threads: 1
         resources:
-            mem_mb=sem_group_estimate("bud-scar", "mem_mb"),
-            runtime=sem_group_estimate("bud-scar", "runtime"),
+            mem_mb=group_job_resource("bud-scar", "mem_mb", SEM_GROUPS.stop),
+            runtime=group_job_resource("bud-scar", "runtime", SEM_GROUPS.stop),
         params:
             **step_params("sem", "bonds"),
         message:
@@ -287,8 +271,8 @@ if SEM_FANS_OUT:
             group=r"\d+",
         threads: 1
         resources:
-            mem_mb=sem_group_estimate("branch geometry", "mem_mb"),
-            runtime=sem_group_estimate("branch geometry", "runtime"),
+            mem_mb=group_job_resource("branch geometry", "mem_mb", SEM_GROUPS.stop),
+            runtime=group_job_resource("branch geometry", "runtime", SEM_GROUPS.stop),
         params:
             **step_params("sem", "geometry_group"),
         message:

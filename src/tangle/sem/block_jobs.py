@@ -2,7 +2,7 @@
 branches), so that a scheduler (Snakemake on local cores or through its Slurm executor) runs the
 groups in parallel and reruns only the groups that are missing or failed.
 
-Four stages fan out, each followed by a short merge that runs once:
+Three stages fan out, each followed by a short merge that runs once:
 
 1. cells: :func:`tangle.sem.blocks.plan_blocks` settles gains, appearance and thresholds once;
    every group job segments its blocks (:func:`write_cell_group`: the cells each block owns,
@@ -19,7 +19,8 @@ Every merge adds the groups' parts in block order, exactly as the one-process pa
 (:func:`~tangle.sem.blocks.segment_blockwise`,
 :func:`~tangle.sem.blockwise_chain.chain_from_label_store`) adds its blocks, so labels, shapes,
 contacts, bonds, branches and geometry are bit-identical for any number of groups. A group file
-is written whole or not at all, and a merge refuses a set of groups that misses or repeats a block.
+is written atomically (a cell group's Zarr is marked complete last), and a merge refuses a set of
+groups that misses or repeats a block, or a group left incomplete.
 """
 
 from __future__ import annotations

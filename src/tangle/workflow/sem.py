@@ -22,7 +22,14 @@ Steps (rule ``sem_<step>``, script ``workflow/scripts/sem_<step>.py``):
   detected) scored against ground truth on stacks of the synthetic look;
 - ``accuracy``: branch partition error and cost against voxel size; cell AP@0.5, bond precision
   and recall and branch ARI per appearance and per SBF-SEM artefact;
-- ``paper_rows``: the Figure 2f rows.
+- ``paper_rows``: the Figure 2f rows;
+- ``plan``: the jobs, memory and projected time of the blockwise chain (:mod:`tangle.sem.job_plan`).
+
+With ``block_jobs`` > 1 the blockwise chain of ``cells`` and ``branches`` fans out
+(:mod:`tangle.sem.block_jobs`): ``cells_plan`` (preflight and block plan), ``cells_group`` (one
+per group of blocks), then ``cells`` merges; ``contacts_group`` (per group), ``bonds`` (the merge:
+contacts, bud-scar rings, bonds, branches), ``geometry_group`` (per group of branches), then
+``branches`` writes the tables; the results equal the one-job chain's byte for byte.
 
 :attr:`SemConfig.STEPS` lists the keys each reads. The choice of Figure 2b's branches belongs
 to the confinement area, which calls :func:`tangle.sem.select_figure_branches` on this area's
@@ -144,11 +151,10 @@ class SemConfig(AreaConfig):
         "cells": Step((*_INPUT, *_SEGMENT, "appearance", "resin", "cell_volume_um3", *_BLOCKS), seeded=True),
         "cells_plan": Step((*_INPUT, *_SEGMENT, "appearance", "resin", "cell_volume_um3", "block_voxels"),
                            seeded=True),
-        "cells_group": Step((*_INPUT, *_SEGMENT, "appearance", "resin", "cell_volume_um3", *_BLOCKS),
-                            seeded=True),
-        "contacts_group": Step((*_INPUT, "reach_um", *_BLOCKS)),
-        "bonds": Step((*_INPUT, "reach_um", *_BLOCKS)),
-        "geometry_group": Step((*_INPUT, "reach_um", *_BLOCKS, *_GEOMETRY)),
+        "cells_group": Step((*_INPUT, *_SEGMENT, "appearance", "resin", "block_jobs")),
+        "contacts_group": Step((*_INPUT, "reach_um", "block_voxels", "block_jobs")),
+        "bonds": Step((*_INPUT, "block_voxels")),
+        "geometry_group": Step(("block_jobs", *_GEOMETRY)),
         "calibrate": Step((*_INPUT, "calibration_stacks", "calibration_side_um", *_SYNTHETIC, *_CHAIN,
                            *_LOOK, "appearance", "resin"), seeded=True),
         "quality_calibrate": Step(("calibration_stacks", "calibration_side_um", "synthetic_voxel_um",
@@ -606,6 +612,25 @@ def plan_report(cfg: SemConfig, shape, voxel_um: float) -> str:
     lines += [f"| {r.stack} | {r.cores} | {r.wall_hours:.2f} | {r.serial_hours:.1f} | "
               f"{r.peak_mb_per_job:.0f} |" for r in table.itertuples()]
     return "\n".join(lines) + "\n"
+
+
+def group_job_resource(stage: str, resource: str, n_groups: int):
+    """A rule's ``mem_mb`` or ``runtime`` (minutes) for a job of ``stage`` (the start of a
+    :class:`~tangle.sem.job_plan.StagePlan` name) of ``n_groups`` group jobs: a function of the
+    job's input ``plan`` (the block plan), so Snakemake evaluates it when the plan exists; twice
+    the projected cost plus 1 GB or 10 minutes."""
+    if resource not in ("mem_mb", "runtime"):
+        raise ValueError(f"resource={resource!r} must be 'mem_mb' or 'runtime'")
+
+    def estimate(wildcards, input):
+        plan = load_plan(input.plan)
+        stages = plan_stages(plan.shape, min(plan.voxel_um), plan.core_voxels, n_groups)
+        row = next(s for s in stages if s.stage.startswith(stage))
+        if resource == "mem_mb":
+            return int(2 * row.mem_mb + 1000)
+        return int(2 * row.seconds_per_job / 60 + 10)
+
+    return estimate
 
 
 # ---- quality, accuracy, paper rows ----------------------------------------------------------------
