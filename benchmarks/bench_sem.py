@@ -326,17 +326,23 @@ def kept_sections() -> str:
     return "\n" + begin + text.split(begin, 1)[1].split(end, 1)[0] + end + "\n"
 
 
-def write_quick(lines: list[str]) -> str:
-    """Put the quick run's section into the results file, keeping the full run's sections."""
-    block = "\n".join([QUICK_BEGIN, *lines, QUICK_END])
-    text = RESULTS.read_text() if RESULTS.is_file() else "# SEM pipeline benchmark\n"
-    if QUICK_BEGIN in text:
-        head, rest = text.split(QUICK_BEGIN, 1)
-        text = head + block + rest.split(QUICK_END, 1)[1]
+def replace_section(path: Path, begin: str, end: str, lines: list[str]) -> str:
+    """Put ``lines`` between the markers ``begin`` and ``end`` of the results file ``path``
+    (replacing what was there, or appended), keeping the rest of the file."""
+    block = "\n".join([begin, *lines, end])
+    text = path.read_text() if path.is_file() else "# SEM pipeline benchmark\n"
+    if begin in text:
+        head, rest = text.split(begin, 1)
+        text = head + block + rest.split(end, 1)[1]
     else:
         text = text.rstrip("\n") + "\n\n" + block + "\n"
-    RESULTS.write_text(text)
+    path.write_text(text)
     return block
+
+
+def write_quick(lines: list[str]) -> str:
+    """Put the quick run's section into the results file, keeping the full run's sections."""
+    return replace_section(RESULTS, QUICK_BEGIN, QUICK_END, lines)
 
 
 def quick(core: int) -> None:

@@ -25,13 +25,13 @@ import time
 from pathlib import Path
 
 import pandas as pd
+from bench_sem import JOBS_SECTION, replace_section
 
 from tangle.sem.job_plan import StageCosts, plan_stages, projection_table
 
 REPO = Path(__file__).resolve().parents[1]
 RESULTS = REPO / "benchmarks" / "results" / "sem_jobs.md"
 SEM_RESULTS = REPO / "benchmarks" / "results" / "sem.md"  # gets the projection section
-JOBS_SECTION = ("<!-- group jobs: written by bench_sem_jobs.py -->", "<!-- end of group jobs -->")
 CORE = 192  # sem.block_voxels of config/config.yaml
 TABLES = ("sem/cells.csv", "sem/cell_branches.csv", "sem/bonds.csv", "sem/branches.csv",
           "sem/penetrations.csv",
@@ -101,17 +101,9 @@ def measured_costs(jobs: pd.DataFrame, side_voxels: int, voxel_um: float, cells:
 
 
 def write_sem_section(lines: list[str]) -> None:
-    """Put the group-job summary and projections into ``sem.md`` between :data:`JOBS_SECTION`'s
-    markers (bench_sem.py keeps them)."""
-    begin, end = JOBS_SECTION
-    block = "\n".join([begin, *lines, end])
-    text = SEM_RESULTS.read_text() if SEM_RESULTS.is_file() else "# SEM pipeline benchmark\n"
-    if begin in text:
-        head, rest = text.split(begin, 1)
-        text = head + block + rest.split(end, 1)[1]
-    else:
-        text = text.rstrip("\n") + "\n\n" + block + "\n"
-    SEM_RESULTS.write_text(text)
+    """Put the group-job summary and projections into ``sem.md`` between the markers bench_sem.py
+    keeps (:data:`bench_sem.JOBS_SECTION`)."""
+    replace_section(SEM_RESULTS, *JOBS_SECTION, lines)
 
 
 def main():

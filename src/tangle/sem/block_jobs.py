@@ -37,7 +37,13 @@ from tangle import io
 from tangle.progress import track
 from tangle.sem.analysis import blockwise_shapes
 from tangle.sem.blocks import BlockPlan, OwnedCells, owned_cells, write_owned
-from tangle.sem.blockwise_chain import ShapeSums, block_contact_sums, chain_from_sums, shape_sums
+from tangle.sem.blockwise_chain import (
+    ShapeSums,
+    block_contact_sums,
+    chain_from_sums,
+    record_gains,
+    shape_sums,
+)
 from tangle.sem.bonds import BondModel
 from tangle.sem.branches import (
     BranchGeometry,
@@ -169,9 +175,7 @@ def write_contact_group(labels, image, record: SegmentationRecord, voxel_um, rea
                         core_voxels: int, group: int, n_groups: int, path) -> None:
     """The moment sums and contact face sums of the blocks of group ``group``, written to the
     ``.npz`` file ``path`` (atomically)."""
-    gains = record.gain_array()
-    if gains is None:
-        raise ValueError("the blockwise chain needs the slice gains of the segmentation record")
+    gains = record_gains(record)
     blocks = group_range(block_count(labels.shape, core_voxels), group, n_groups)
     sums = shape_sums(labels, voxel_um, record.n_cells, core_voxels, blocks)
     faces = block_contact_sums(labels, image, gains, voxel_um, record.smooth_um, reach_um, core_voxels,

@@ -294,14 +294,15 @@ def chain_from_label_store(
     cell_box : ndarray of int64, shape (n, 6)
         Voxel bounding box of every cell (see :func:`scan_shapes`).
     """
-    gains = _record_gains(record)
+    gains = record_gains(record)
     sums = shape_sums(labels, voxel_um, record.n_cells, core_voxels)
     faces = block_contact_sums(labels, image, gains, voxel_um, record.smooth_um, reach_um, core_voxels,
                                record.appearance)
     return chain_from_sums(sums, faces, labels, image, record, voxel_um, model, core_voxels)
 
 
-def _record_gains(record: SegmentationRecord) -> np.ndarray:
+def record_gains(record: SegmentationRecord) -> np.ndarray:
+    """The slice gains of a segmentation record (a ValueError when it has none)."""
     gains = record.gain_array()
     if gains is None:
         raise ValueError("the blockwise chain needs the slice gains of the segmentation record (a "
@@ -315,7 +316,7 @@ def chain_from_sums(sums: ShapeSums, faces: pd.DataFrame, labels, image, record:
     and the contact face sums (:func:`block_contact_sums`), both in block order; the bud-scar rings
     are sampled here (:func:`scan_ring_brightness`). Arguments and returns as
     :func:`chain_from_label_store`."""
-    gains = _record_gains(record)
+    gains = record_gains(record)
     shapes, box = shapes_and_boxes(sums, voxel_um, labels.shape)
     table = contacts_from_sums(faces, record.high)
     ring = scan_ring_brightness(image, gains, voxel_um, record.smooth_um, table, shapes, record.high,
