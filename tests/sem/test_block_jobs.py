@@ -2,6 +2,9 @@
 blockwise path: bit-identical labels, shapes, contacts, bonds, branches and geometry for any number
 of groups, at two block sizes; the merges refuse groups that miss, repeat or half-write blocks."""
 
+import importlib.util
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -165,3 +168,26 @@ def test_the_job_plan_adds_its_stages_and_divides_the_fanned_out_ones_by_the_cor
     assert projected_wall_seconds(many, 10) == pytest.approx(merges + 3 * (serial - merges) / 27)
     with pytest.raises(ValueError, match="block_jobs=0"):
         plan_stages(shape, 0.25, 192, 0)
+
+
+def test_a_stack_drawn_without_our_generator_splits_into_groups_bit_for_bit(model, tmp_path):
+    """Sphere chains drawn directly with numpy (tests/sem/test_independent_stacks.py), not by
+    tangle's renderer: the group path equals the one-process path on them too."""
+    spec = importlib.util.spec_from_file_location("independent_stacks",
+                                                  Path(__file__).with_name("test_independent_stacks.py"))
+    drawing = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(drawing)
+    centres, radii, _ = drawing.sphere_chains(seed=5)
+    image, truth = drawing.draw_stack(centres, radii, drawing.LOOKS[("bright_walls", "dark")])
+    arr = create_zarr(tmp_path / "drawn.zarr", image.shape, np.uint8, drawing.VOXEL_UM, chunks=(32, 32, 32))
+    arr[...] = image
+    drawn = read_stack(tmp_path / "drawn.zarr")
+    want_labels, want_record, want = _one_process(drawn, model, 48, tmp_path)
+    assert want_record.n_cells >= 0.9 * truth.max()  # the drawn cells are found
+    (tmp_path / "groups").mkdir()
+    labels, record, got, _ = _in_groups(drawn, model, 48, 4, tmp_path / "groups")
+    np.testing.assert_array_equal(labels, want_labels)
+    assert record == want_record
+    for name in ("shapes", "pairs", "bonds"):
+        pd.testing.assert_frame_equal(getattr(got.chain, name), getattr(want.chain, name))
+    pd.testing.assert_frame_equal(got.table, want.table)
