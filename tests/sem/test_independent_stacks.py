@@ -175,23 +175,31 @@ def skimage_baseline(image: np.ndarray, voxel_um) -> np.ndarray:
     return watershed(-distance, markers, mask=foreground)
 
 
-def test_real_nuclei_stack_at_least_as_good_as_a_plain_watershed():
-    """cells3d nuclei (confocal): AP at IoU 0.5 and adapted Rand error of tangle's segmentation
-    (settings for confocal nuclei: smoothing 0.5 um, neck ratio 0.8; slice gains off, as "auto"
-    makes them for a stack detected as filled) against the
-    package's reference labels, beside the scikit-image baseline; tangle at least as good on
-    both."""
+@pytest.mark.parametrize(
+    "params, floor",
+    [
+        (SegmentParams(), {"ap50": 0.6, "adapted_rand_error": 0.045}),  # the SEM defaults
+        (SegmentParams(smooth_um=0.5, neck_ratio=0.8), {"ap50": 0.75, "adapted_rand_error": 0.03}),
+    ],
+    ids=["defaults", "nuclei-settings"],
+)
+def test_real_nuclei_stack_at_least_as_good_as_a_plain_watershed(params, floor):
+    """cells3d nuclei (confocal): AP at IoU 0.5 and adapted Rand error of tangle's segmentation,
+    at the SEM defaults (detected as filled: slice gains off, smoothing raised to one voxel) and
+    at settings for confocal nuclei (smoothing 0.5 um, neck ratio 0.8), against the package's
+    reference labels, beside the scikit-image baseline (smoothing 2 voxels): tangle at least as
+    good on both, and above a floor (the baseline scores AP 0.46, ARE 0.054)."""
     folder = _sample_dir()
     image = tifffile.imread(folder / "nuclei.tif")
     reference = tifffile.imread(folder / "nuclei_label.tif").astype(np.int32)
     assert image.shape == reference.shape == (60, 256, 256) and reference.max() == 20
     voxel = (0.29, 0.26, 0.26)
-    params = SegmentParams(smooth_um=0.5, neck_ratio=0.8)
     seg = segment_cells(image, voxel, params)
     assert seg.appearance.walls == "filled" and seg.appearance.resin == "dark"
+    assert seg.smooth_um == max(params.smooth_um, 0.29)
     min_voxels = int(8 / np.prod(voxel))
     ours = cell_scores(reference, seg.labels, min_voxels)
     base = cell_scores(reference, skimage_baseline(image, voxel), min_voxels)
     assert ours["ap50"] >= base["ap50"], (ours, base)
     assert ours["adapted_rand_error"] <= base["adapted_rand_error"], (ours, base)
-    assert ours["ap50"] >= 0.75 and ours["adapted_rand_error"] <= 0.03, ours
+    assert ours["ap50"] >= floor["ap50"] and ours["adapted_rand_error"] <= floor["adapted_rand_error"], ours

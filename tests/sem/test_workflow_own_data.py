@@ -1,13 +1,14 @@
 """The own-data route through the snakemake command line, on small stacks these tests draw with numpy
-(no code of the renderer): ``sem_cells`` and ``sem_branches`` on one stack per way of segmenting,
-given through ``sem.input`` and ``sem.voxel_um``, the look detected each time: four yeast-like
-cells of one branch with bright walls on dark resin (TIFF with ImageJ metadata, in memory; the
-run finishes with its tables although coordination numbers need two branches), chains of spheres
-with walls as dark as the resin (HDF5, blockwise: cells told by their septa) and filled cells on
-bright resin (TIFF without metadata: inverted, slices left unscaled). The other three looks are
-segmented by the library tests (``test_independent_stacks``, ``test_blockwise_chain``); a stack the
-preflight refuses is stopped before any output (in process: the step's first call). The runs go
-two at a time, each in its own copy of the workflow (the outputs have fixed paths)."""
+(no code of the renderer): ``sem_cells`` and ``sem_branches`` on a stack of every look, given
+through ``sem.input`` and ``sem.voxel_um``, the look detected each time: four yeast-like cells of
+one branch with bright walls on dark resin (TIFF with ImageJ metadata, in memory; the run finishes
+with its tables although coordination numbers need two branches), and chains of spheres in the
+other five looks: walls as dark as the resin (HDF5, blockwise: cells told by their septa), filled
+cells on bright resin (TIFF without metadata: inverted, slices left unscaled), filled cells on dark
+resin (HDF5, blockwise), dark walls on bright resin (TIFF, in memory) and bright walls on bright
+resin (HDF5, in memory: walls as dark as the resin once inverted). A stack the preflight refuses
+is stopped before any output (in process: the step's first call). The runs go two at a time, each
+in its own copy of the workflow (the outputs have fixed paths)."""
 
 import json
 import sys
@@ -24,6 +25,7 @@ from workflow_helpers import REPO, copy_workflow, snakemake
 from tangle import io
 from tangle.config import load_yaml, prepare_config
 from tangle.sem import PreflightError, read_stack, write_tiff
+from tangle.sem.appearance import Appearance
 from tangle.sem.quality import cell_scores
 from tangle.workflow import areas
 from tangle.workflow.sem import SemConfig, segment_input
@@ -41,6 +43,9 @@ SPHERES = {"cell_volume_um3": 30.0, "calibration_side_um": 16.0, "voxel_um": [VO
 SPHERE_RUNS = {
     ("dark_walls", "dark"): ("stack.h5", {"max_in_memory_voxels": 0}),
     ("filled", "bright"): ("stack.tif", {}),
+    ("filled", "dark"): ("stack.h5", {"max_in_memory_voxels": 0}),
+    ("dark_walls", "bright"): ("stack.tif", {}),
+    ("bright_walls", "bright"): ("stack.h5", {}),
 }
 # one xdist worker runs the module: its fixture's workflow runs once
 pytestmark = pytest.mark.xdist_group("sem_own_data")
@@ -177,7 +182,7 @@ def test_spheres_get_their_cells_bonds_and_branches(runs, look):
     name, keys = SPHERE_RUNS[look]
     pre = _check_look(r, look, SHAPE, VOXEL_UM, name, "blockwise" if keys else "in memory")
     # the spheres' radii are 1.6 to 2.2 um; walls as dark as the resin are not in the cells' phase
-    inner = WALL_UM if look == ("dark_walls", "dark") else 0.0
+    inner = WALL_UM if Appearance(*look).oriented_walls == "dark" else 0.0
     assert 1.6 - inner - 0.3 < pre["cell_half_width_um"] < 2.2 + 0.1 - inner
     io.read_csv(r / "figures/fig2/panel_f_coordination.csv")
 

@@ -306,7 +306,7 @@ properties:
     minimum: 0
     maximum: 5
     default: 0.2
-    description: Gaussian smoothing before the thresholds (um)
+    description: Gaussian smoothing before the thresholds (um); filled cells are labelled at no less than one voxel
   marker_depth_um:
     type: number
     exclusiveMinimum: 0

@@ -31,7 +31,7 @@ from tangle.sem.branches import (
 )
 from tangle.sem.chain import ChainParams, ChainResult, SegmentationRecord, chain_from_labels, run_chain
 from tangle.sem.contacts import cell_shapes
-from tangle.sem.segment import SegmentParams, check_voxel, segment_cells
+from tangle.sem.segment import SegmentParams, check_voxel, look_smooth_um, segment_cells
 from tangle.sem.stack_io import Stack, check_finite
 
 MIN_COORDINATED_BRANCHES = 2
@@ -88,12 +88,13 @@ def find_cells(stack: Stack, out, params: SegmentParams, seed: int = 0, in_memor
         seg = segment_cells(stack.read(), voxel, params, seed)
         out[...] = seg.labels
         gains = None if seg.slice_gains else (1.0,) * stack.shape[0]
-        record = SegmentationRecord(int(seg.labels.max()), params.smooth_um, seg.low, seg.high, gains,
+        record = SegmentationRecord(int(seg.labels.max()), seg.smooth_um, seg.low, seg.high, gains,
                                     seg.appearance)
         return cell_shapes(seg.labels, voxel), record
     seg = segment_blockwise(stack, out, params, core_voxels=core_voxels, seed=seed)
-    record = SegmentationRecord(seg.n_cells, params.smooth_um, seg.low, seg.high,
-                                tuple(float(g) for g in seg.gains), seg.appearance)
+    sigma = look_smooth_um(params.smooth_um, seg.appearance, voxel)
+    record = SegmentationRecord(seg.n_cells, sigma, seg.low, seg.high, tuple(float(g) for g in seg.gains),
+                                seg.appearance)
     return blockwise_shapes(out, record, voxel, core_voxels, params, stack.source), record
 
 

@@ -53,7 +53,7 @@ from tangle.sem.branches import (
 )
 from tangle.sem.chain import ChainResult, SegmentationRecord
 from tangle.sem.contacts import SUM_COLUMNS
-from tangle.sem.segment import SegmentParams
+from tangle.sem.segment import SegmentParams, look_smooth_um
 from tangle.sem.stack_io import Stack
 
 
@@ -166,7 +166,8 @@ def cells_from_groups(out, plan: BlockPlan, paths, params: SegmentParams,
     """:func:`~tangle.sem.analysis.find_cells` (blockwise) from cell groups: merged into ``out``
     (:func:`merge_cell_groups`), then the per-cell table and the segmentation record."""
     n = merge_cell_groups(out, plan, paths)
-    record = SegmentationRecord(n, params.smooth_um, plan.low, plan.high, plan.gains, plan.appearance)
+    sigma = look_smooth_um(params.smooth_um, plan.appearance, plan.voxel_um)
+    record = SegmentationRecord(n, sigma, plan.low, plan.high, plan.gains, plan.appearance)
     return blockwise_shapes(out, record, plan.voxel_um, plan.core_voxels, params, source), record
 
 

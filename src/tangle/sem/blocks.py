@@ -30,6 +30,7 @@ from tangle.sem.segment import (
     check_foreground,
     check_voxel,
     label_cells,
+    look_smooth_um,
     normalise,
     oriented_smooth,
     slice_gains,
@@ -114,7 +115,8 @@ def _sample_thresholds(stack: Stack, cores, halo, gains, look: Appearance, param
     lows, highs, shares = [], [], []
     for k in rng.permutation(len(cores))[:sample_blocks]:
         region = with_halo(cores[k], halo, stack.shape)
-        smooth = oriented_smooth(stack.data[region], voxel, params.smooth_um, gains[region[0]], look)
+        sigma = look_smooth_um(params.smooth_um, look, voxel)
+        smooth = oriented_smooth(stack.data[region], voxel, sigma, gains[region[0]], look)
         try:
             lo, hi = cell_thresholds(smooth, voxel, look, params.threshold_sample, rng)
         except ValueError:  # a block of resin only
@@ -214,7 +216,8 @@ def owned_cells(stack: Stack, plan: BlockPlan, block: int, params: SegmentParams
     core = plan.cores[block]
     region = with_halo(core, plan.halo, plan.shape)
     gains = plan.gain_array()[region[0]]
-    smooth = oriented_smooth(stack.data[region], plan.voxel_um, params.smooth_um, gains, plan.appearance)
+    sigma = look_smooth_um(params.smooth_um, plan.appearance, plan.voxel_um)
+    smooth = oriented_smooth(stack.data[region], plan.voxel_um, sigma, gains, plan.appearance)
     labels = label_cells(smooth, plan.voxel_um, plan.appearance, plan.low, plan.high, params)
     del smooth
     n = int(labels.max())

@@ -89,8 +89,9 @@ class Segmentation:
     """Labels (int32, 0 = resin), the drift-corrected, smoothed and oriented image (cells brighter
     than resin), the resin | cell threshold ``low``, ``high`` (the cytoplasm | wall threshold where
     walls are bright once oriented, else the cytoplasm level; contacts are scaled by it), the
-    appearance used and whether the z-slices were scaled by their medians (``slice_gains``; else
-    left as they are)."""
+    appearance used, whether the z-slices were scaled by their medians (``slice_gains``; else
+    left as they are) and the Gaussian sigma the cells were labelled at (``smooth_um``, um; see
+    :func:`look_smooth_um`)."""
 
     labels: np.ndarray
     smooth: np.ndarray
@@ -98,6 +99,7 @@ class Segmentation:
     high: float
     appearance: Appearance | None = None
     slice_gains: bool = True
+    smooth_um: float = 0.0
 
 
 def check_voxel(voxel_um) -> np.ndarray:
@@ -127,6 +129,15 @@ def normalise(image: np.ndarray, voxel_um, smooth_um: float, gains=None) -> np.n
     if smooth_um > 0:
         img = ndimage.gaussian_filter(img, sigma=smooth_um / check_voxel(voxel_um), mode="nearest")
     return img
+
+
+def look_smooth_um(smooth_um: float, appearance: Appearance, voxel_um) -> float:
+    """The Gaussian sigma (um) cells of ``appearance`` are labelled at: ``smooth_um``, but at least
+    the largest voxel side for filled cells (oriented walls "none": no walls or septa to keep
+    thin, only noise to average, and a sigma under one voxel hardly averages it)."""
+    if appearance.oriented_walls == "none":
+        return max(float(smooth_um), float(check_voxel(voxel_um).max()))
+    return float(smooth_um)
 
 
 def oriented_smooth(image: np.ndarray, voxel_um, smooth_um: float, gains, appearance: Appearance | None):
@@ -197,16 +208,27 @@ def segment_cells(image: np.ndarray, voxel_um, params: SegmentParams, seed: int 
     scaled = uses_slice_gains(params, look)
     if not scaled and params.slice_gains == "auto":
         smooth = normalise(image, voxel, params.smooth_um, flat)
+    gains = None if scaled else flat
     smooth = orient(smooth, look)
-    low, high = cell_thresholds(smooth, voxel, look, params.threshold_sample, np.random.default_rng(seed))
-    check_foreground(float(np.mean(smooth > low)), params, look)
-    labels = label_cells(smooth, voxel, look, low, high, params)
+    low, high, labels = _thresholds_and_labels(smooth, voxel, look, params, seed)
     if look.oriented_walls == "none" and labels.max() > 0:
         look = with_septa(look, touching_share(labels, smooth, voxel))
         if look.oriented_walls == "dark":
             labels = grow_by_wall(labels, voxel, params.wall_um)
+    sigma = look_smooth_um(params.smooth_um, look, voxel)
+    if sigma != params.smooth_um:
+        smooth = oriented_smooth(image, voxel, sigma, gains, look)
+        low, high, labels = _thresholds_and_labels(smooth, voxel, look, params, seed)
     check_cell_sizes(labels, voxel, params)
-    return Segmentation(labels, smooth, low, high, look, scaled)
+    return Segmentation(labels, smooth, low, high, look, scaled, sigma)
+
+
+def _thresholds_and_labels(smooth: np.ndarray, voxel, look: Appearance, params: SegmentParams, seed: int):
+    """The two thresholds of the oriented ``smooth`` stack (foreground share checked) and its
+    cell labels."""
+    low, high = cell_thresholds(smooth, voxel, look, params.threshold_sample, np.random.default_rng(seed))
+    check_foreground(float(np.mean(smooth > low)), params, look)
+    return low, high, label_cells(smooth, voxel, look, low, high, params)
 
 
 def uses_slice_gains(params: SegmentParams, appearance: Appearance) -> bool:
