@@ -78,9 +78,12 @@ def main():
         "| --- | --- | --- | --- | --- |",
         *rows,
         "",
-        "Filled cells (no walls or septa to keep thin) are labelled at a smoothing of at least one "
-        "voxel (`tangle.sem.segment.look_smooth_um`): with the SEM default of 0.2 um, under one voxel "
-        "of this stack, the textured nuclei came out ragged (AP 0.514, ARE 0.130 before that rule). "
+        "Textured filled cells (no walls or septa to keep thin, and a cytoplasm whose contrast "
+        "against the resin is under 4 of its own sd: 1.3 here, 10 or more on every synthetic and "
+        "drawn look) are labelled at a smoothing of at least two voxels "
+        "(`tangle.sem.segment.look_smooth_um`); before that rule the SEM default of 0.2 um, under "
+        "one voxel of this stack, left the nuclei ragged (AP 0.514, ARE 0.130). The rule was made "
+        "for this stack; it is tested on no second real one. "
         "Slice gains (the median-based SBF-SEM drift correction) ruin this stack (last row): its slice "
         "median is the background, which does not scale with the nuclei; `slice_gains: auto` turns "
         "them off for stacks detected as filled.\n",

@@ -15,9 +15,10 @@ from skimage.feature import peak_local_max
 from skimage.filters import threshold_otsu
 from skimage.segmentation import watershed
 
+from tangle.sem.appearance import Appearance
 from tangle.sem.contacts import contacts
 from tangle.sem.quality import cell_scores, match_cells
-from tangle.sem.segment import SegmentParams, segment_cells
+from tangle.sem.segment import TEXTURED_CONTRAST, SegmentParams, look_smooth_um, segment_cells
 
 VOXEL_UM = 0.25
 WALL_UM = 0.25
@@ -112,12 +113,14 @@ def chains():
 
 @pytest.mark.parametrize("walls,resin", list(LOOKS))
 def test_cells_of_every_appearance_are_found(chains, walls, resin):
-    """AP at IoU 0.5 >= 0.95, the appearance detected, and every bond among the contacts."""
+    """AP at IoU 0.5 >= 0.95, the appearance detected (smooth cells, not textured: the configured
+    smoothing), and every bond among the contacts."""
     centres, radii, bonds = chains
     assert len(radii) >= 30 and len(bonds) >= 20
     image, truth = draw_stack(centres, radii, LOOKS[(walls, resin)])
     seg = segment_cells(image, VOXEL_UM, SegmentParams())
     assert (seg.appearance.walls, seg.appearance.resin) == (walls, resin), seg.appearance.stats
+    assert seg.smooth_um == 0.2
     scores = cell_scores(truth, seg.labels, int(8 / VOXEL_UM**3))
     assert scores["ap50"] >= 0.95, scores
     assert scores["adapted_rand_error"] < 0.1, scores
@@ -176,17 +179,35 @@ def skimage_baseline(image: np.ndarray, voxel_um) -> np.ndarray:
 
 
 @pytest.mark.parametrize(
+    "walls, resin, contrast, sigma",
+    [
+        ("filled", "dark", 1.0, 0.6),  # textured filled cells: two of the largest voxel side
+        ("filled", "bright", 3.9, 0.6),
+        ("filled", "dark", 4.1, 0.2),  # smooth enough: the configured smoothing
+        ("filled", "dark", float("nan"), 0.2),  # no deep cytoplasm measured
+        ("bright_walls", "dark", 1.0, 0.2),  # walls to keep thin
+        ("dark_walls", "bright", 1.0, 0.2),
+    ],
+)
+def test_the_smoothing_rises_only_for_textured_filled_cells(walls, resin, contrast, sigma):
+    look = Appearance(walls, resin, stats={"interior_contrast": contrast})
+    assert look_smooth_um(0.2, look, (0.3, 0.25, 0.25)) == pytest.approx(sigma)
+    assert look_smooth_um(0.8, look, (0.3, 0.25, 0.25)) == 0.8  # never below the configured
+
+
+@pytest.mark.parametrize(
     "params, floor",
     [
-        (SegmentParams(), {"ap50": 0.6, "adapted_rand_error": 0.045}),  # the SEM defaults
+        (SegmentParams(), {"ap50": 0.7, "adapted_rand_error": 0.035}),  # the SEM defaults
         (SegmentParams(smooth_um=0.5, neck_ratio=0.8), {"ap50": 0.75, "adapted_rand_error": 0.03}),
     ],
     ids=["defaults", "nuclei-settings"],
 )
 def test_real_nuclei_stack_at_least_as_good_as_a_plain_watershed(params, floor):
     """cells3d nuclei (confocal): AP at IoU 0.5 and adapted Rand error of tangle's segmentation,
-    at the SEM defaults (detected as filled: slice gains off, smoothing raised to one voxel) and
-    at settings for confocal nuclei (smoothing 0.5 um, neck ratio 0.8), against the package's
+    at the SEM defaults (detected as textured filled cells: slice gains off, smoothing raised to
+    two voxels) and at settings for confocal nuclei (smoothing 0.5 um, neck ratio 0.8, the
+    smoothing raised alike), against the package's
     reference labels, beside the scikit-image baseline (smoothing 2 voxels): tangle at least as
     good on both, and above a floor (the baseline scores AP 0.46, ARE 0.054)."""
     folder = _sample_dir()
@@ -196,7 +217,8 @@ def test_real_nuclei_stack_at_least_as_good_as_a_plain_watershed(params, floor):
     voxel = (0.29, 0.26, 0.26)
     seg = segment_cells(image, voxel, params)
     assert seg.appearance.walls == "filled" and seg.appearance.resin == "dark"
-    assert seg.smooth_um == max(params.smooth_um, 0.29)
+    assert seg.appearance.stats["interior_contrast"] < TEXTURED_CONTRAST
+    assert seg.smooth_um == pytest.approx(2 * 0.29)
     min_voxels = int(8 / np.prod(voxel))
     ours = cell_scores(reference, seg.labels, min_voxels)
     base = cell_scores(reference, skimage_baseline(image, voxel), min_voxels)

@@ -306,7 +306,7 @@ properties:
     minimum: 0
     maximum: 5
     default: 0.2
-    description: Gaussian smoothing before the thresholds (um); filled cells are labelled at no less than one voxel
+    description: Gaussian smoothing before the thresholds (um); textured filled cells are labelled at no less than two voxels
   marker_depth_um:
     type: number
     exclusiveMinimum: 0

@@ -103,7 +103,8 @@ def _ne_panel(ax, counts: pd.DataFrame, tests: pd.DataFrame) -> None:
         _stars(ax, k, max(high[k], ne[k] + (err or 0)) + 0.01, tests, name)
     ax.set_xticks(x, [f"{n.replace(' ', chr(10))}\n(N = {int(by.at[n, 'N'])})" for n in names], fontsize=7)
     ax.set_ylabel("entangled share n_e (dimensionless)")
-    ax.set_ylim(0, max(0.5, float(np.nanmax(high)) + 0.08))
+    # head room above the stars for the legend (upper right)
+    ax.set_ylim(0, 1.4 * max(0.4, float(np.nanmax(np.maximum(high, ne + (err or 0)))) + 0.04))
     ax.legend(fontsize=6.5, loc="upper right", frameon=False)
     ax.set_title("growth (purple) vs saline and control (grey)", fontsize=9)
 
@@ -137,13 +138,13 @@ def _size_panel(ax, summary: pd.DataFrame, c: pd.Series) -> None:
     for k in (0, 1):
         ax.text(k, mean[k] + se[k], f"{mean[k]:.0f}", ha="center", va="bottom", fontsize=8)
     ax.set_xticks([0, 1], [f"{n}\n(n = {int(by.at[n, 'n'])})" for n in names], fontsize=7)
-    ax.set_ylabel("mean group diameter d (um), ± standard error")
+    ax.set_ylabel("mean group diameter d (um)\n± standard error")
     factor_key, t_key = SIZE_KEYS[c["figure"]]
     paper_t = reported(t_key)
     ax.set_title(
-        f"factor {c['factor']:.1f} (paper {reported(factor_key).value})\nt = {c['t_pooled']:.1f}, "
-        f"df = {c['df_pooled']:.0f} (paper {paper_t.value}, df {paper_t.n - 2})\n"
-        f"t of {c['first']} - {c['second']}",
+        f"factor {c['factor']:.1f} (paper {reported(factor_key).value})\n"
+        f"t({c['first']} - {c['second']})\n= {c['t_pooled']:.1f}, df {c['df_pooled']:.0f}\n"
+        f"(paper {paper_t.value}, df {paper_t.n - 2})",
         fontsize=7.5,
     )
 
@@ -158,7 +159,7 @@ def draw(tables: dict, context: FigureContext) -> plt.Figure:
     a_axes = [fig.add_subplot(top[k]) for k in range(3)]
     _examples(a_axes, tables["examples"])
     panel_label(a_axes[0], "a")
-    bottom = grid[1].subgridspec(1, 4, width_ratios=[1.8, 1.3, 1, 1], wspace=0.45)
+    bottom = grid[1].subgridspec(1, 4, width_ratios=[1.8, 1.3, 1, 1], wspace=0.55)
     ax_b = fig.add_subplot(bottom[0])
     _ne_panel(ax_b, tables["counts"], tables["tests"])
     panel_label(ax_b, "b")

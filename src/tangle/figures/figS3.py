@@ -36,7 +36,7 @@ def _panel(ax, distances: pd.DataFrame, rule: str, bins) -> None:
     ax.set_xlabel("pair COM distance / $L_0$")
     ax.set_ylabel("pairs")
     ax.yaxis.set_major_locator(MaxNLocator(integer=True))
-    ax.set_ylim(0, 1.6 * ax.get_ylim()[1])
+    ax.set_ylim(0, 1.45 * ax.get_ylim()[1])  # head room for the legend
     ax.legend(frameon=False, fontsize=7, loc="upper left")
 
 

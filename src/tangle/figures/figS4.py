@@ -22,7 +22,7 @@ SYMBOLS = ("COM: centre of mass;  one cycle: the given number of annealed kicks 
 def _trajectories(ax, sub: pd.DataFrame, kicks: int, ylim) -> None:
     wide = sub.pivot(index="cycle", columns="replicate", values="distance_units")
     ax.plot(wide.index, wide.to_numpy(), color="0.6", lw=0.6, alpha=min(0.5, 30 / wide.shape[1]))
-    ax.plot([], [], color="0.6", lw=0.6, label=f"one trajectory ({wide.shape[1]})")
+    ax.plot([], [], color="0.6", lw=0.6, label=f"trajectories, one line each (N = {wide.shape[1]})")
     ax.plot(wide.index, wide.mean(axis=1), color="k", lw=2, label="mean")
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_ylim(*ylim)

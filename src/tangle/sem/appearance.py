@@ -149,12 +149,14 @@ def wall_statistics(oriented: np.ndarray, cells: np.ndarray, voxel_um) -> dict:
     resin = float(np.median(oriented[~cells])) if (~cells).any() else float("nan")
     cytoplasm = float(np.median(oriented[deep])) if deep.any() else float("nan")
     peak = float(means.max()) if means.size else float("nan")
+    spread = float(np.std(oriented[deep])) if deep.any() else float("nan")
     return {
         "resin_level": resin,
         "cytoplasm_level": cytoplasm,
         "band_peak": peak,
         "band_contrast": (peak - cytoplasm) / max(abs(cytoplasm - resin), 1e-9),
         "deep_share": float(deep.mean()),
+        "interior_contrast": abs(cytoplasm - resin) / max(spread, 1e-9),
     }
 
 

@@ -12,6 +12,7 @@ than resin), then one of two labellings:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,6 +32,10 @@ from tangle.sem.appearance import (
 )
 
 SLICE_GAINS = ("auto", "median", "none")
+# filled cells whose cytoplasm-resin contrast is under this many sds of the cytoplasm are textured
+TEXTURED_CONTRAST = 4.0
+# ... and are labelled at a smoothing of this many voxels (the texture's grain)
+TEXTURE_SMOOTH_VOXELS = 2.0
 
 
 @dataclass(frozen=True)
@@ -133,10 +138,14 @@ def normalise(image: np.ndarray, voxel_um, smooth_um: float, gains=None) -> np.n
 
 def look_smooth_um(smooth_um: float, appearance: Appearance, voxel_um) -> float:
     """The Gaussian sigma (um) cells of ``appearance`` are labelled at: ``smooth_um``, but at least
-    the largest voxel side for filled cells (oriented walls "none": no walls or septa to keep
-    thin, only noise to average, and a sigma under one voxel hardly averages it)."""
-    if appearance.oriented_walls == "none":
-        return max(float(smooth_um), float(check_voxel(voxel_um).max()))
+    :data:`TEXTURE_SMOOTH_VOXELS` of the largest voxel side for textured filled cells: oriented
+    walls "none" (no walls or septa to keep thin) and a cytoplasm whose contrast against the resin
+    is under :data:`TEXTURED_CONTRAST` of its own spread (``interior_contrast`` of
+    :func:`~tangle.sem.appearance.wall_statistics`; confocal nuclei score about 1.6, smooth
+    synthetic and drawn cells 10 or more)."""
+    textured = appearance.stats.get("interior_contrast", math.nan) < TEXTURED_CONTRAST
+    if appearance.oriented_walls == "none" and textured:
+        return max(float(smooth_um), TEXTURE_SMOOTH_VOXELS * float(check_voxel(voxel_um).max()))
     return float(smooth_um)
 
 
