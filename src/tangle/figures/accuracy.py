@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import textwrap
 
 import numpy as np
 import pandas as pd
@@ -23,7 +24,8 @@ def draw(tables: dict, context: FigureContext):
     panels = list(dict.fromkeys(table["panel"]))
     ncols = min(3, len(panels))
     nrows = math.ceil(len(panels) / ncols)
-    fig, axes = plt.subplots(nrows, ncols, figsize=(4.6 * ncols, 3.8 * nrows), squeeze=False)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(4.8 * ncols, 4.6 * nrows), squeeze=False,
+                             layout="constrained")
     for ax, panel in zip(axes.flat, panels, strict=False):
         group = table[table["panel"] == panel]
         for i, (knob, curve) in enumerate(group.groupby("knob", sort=False)):
@@ -42,15 +44,33 @@ def draw(tables: dict, context: FigureContext):
         ax.set_xscale("log")
         if (group["error"] > 0).any():
             ax.set_yscale("log")
-        for axis in (ax.xaxis, ax.yaxis):
-            axis.set_minor_formatter(NullFormatter())
+        _minor_labels(ax, group["error"])
         ax.set_xlabel(group["cost_label"].iloc[0])
-        ax.set_ylabel(group["error_label"].iloc[0])
-        ax.set_title(panel)
-        ax.legend(loc="best")
+        ax.set_ylabel(textwrap.fill(group["error_label"].iloc[0], 40))
+        ax.set_title(textwrap.fill(panel, 45), fontsize=9)
+        _legend(ax, group["knob"].nunique())
         ax.grid(True, which="major", alpha=0.3)
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
     context.suptitle(fig, "tangle: what accuracy costs (numbers beside points: knob values; dotted: failed)")
-    fig.tight_layout()
     return fig
+
+
+def _legend(ax, n_knobs: int) -> None:
+    """The panel's legend: inside for a few knobs, below the axes for many (the engine's variants,
+    the looks of the SEM study), where it would hide the points."""
+    if n_knobs <= 3:
+        ax.legend(loc="best", fontsize=7)
+    else:
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.18), fontsize=6, frameon=False)
+
+
+def _minor_labels(ax, errors: pd.Series) -> None:
+    """No labels on minor ticks (they crowd), but on a log error axis spanning under a decade,
+    which would otherwise show one label or none."""
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    positive = errors[np.isfinite(errors) & (errors > 0)]
+    if len(positive) and np.log10(positive.max() / positive.min()) >= 1.0:
+        ax.yaxis.set_minor_formatter(NullFormatter())
+    else:
+        ax.tick_params(axis="y", which="minor", labelsize=6)
