@@ -77,14 +77,21 @@ def _blocks(ax, blocks: pd.DataFrame) -> None:
 
 
 def _knobs(ax, knobs: pd.DataFrame) -> None:
-    colours = np.where(knobs["within_morphology"], "tab:blue", "0.6")
-    ax.scatter(knobs["mean_z"], knobs["share_z2"], c=colours)
-    for _, k in knobs.iterrows():
-        ax.annotate(k["knobs"], (k["mean_z"], k["share_z2"]), fontsize=6)
+    inside = knobs["within_morphology"].astype(bool)
+    ax.scatter(knobs.loc[inside, "mean_z"], knobs.loc[inside, "share_z2"], c="tab:blue",
+               label="packing within the published range")
+    ax.scatter(knobs.loc[~inside, "mean_z"], knobs.loc[~inside, "share_z2"], c="0.6",
+               label="packing outside it")
+    placed = []
+    for _, k in knobs.sort_values(["share_z2", "mean_z"]).iterrows():
+        x, y = k["mean_z"], k["share_z2"]
+        crowd = sum(abs(x - px) < 0.8 and abs(y - py) < 0.004 for px, py in placed)  # labels stacked
+        placed.append((x, y))
+        ax.annotate(k["knobs"], (x, y), xytext=(4, 3 - 8 * crowd), textcoords="offset points", fontsize=6)
     ax.plot(reported("fig2f_mean_z").value, reported("fig2f_share_z2").value, "r*", ms=12, label="paper")
     ax.set_xlabel("mean z")
     ax.set_ylabel("share with z >= 2")
-    ax.legend(frameon=False)
+    ax.legend(frameon=False, fontsize=7, loc="lower right")
     ax.set_title("generator knobs p<packing>_b<cells/branch>")
 
 
