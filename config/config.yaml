@@ -247,6 +247,8 @@ images:
       watershed_footprint: 0.3
       watershed_depth: 0.35
       min_region_fraction: 0.0
+      absorb_um: 0.0
+      absorb_fraction: 0.05
       min_peak_um: 4.0
       min_diameter_um: 6.0
       drop_border: true
@@ -286,6 +288,8 @@ images:
       watershed_footprint: 0.3
       watershed_depth: 0.1
       min_region_fraction: 0.0
+      absorb_um: 4.0
+      absorb_fraction: 0.05
       min_peak_um: 4.0
       min_diameter_um: 10.0
       drop_border: true

@@ -8,9 +8,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import ndimage
 from skimage.draw import disk
+from skimage.morphology import disk as skdisk
 
 from tangle.images.measure import detection_scores, match_objects, measure_clusters
-from tangle.images.segment import SegmentParams, flat_field, segment_clusters
+from tangle.images.segment import SegmentParams, absorb_fragments, flat_field, segment_clusters
 
 PARAMS = SegmentParams(smooth_um=0.0, min_diameter_um=4.0)
 
@@ -106,3 +107,51 @@ def test_measure_area_is_pixel_count(n, seed):
     counts = np.bincount(labels.ravel())[1:]
     assert np.allclose(table["area_um2"], counts[counts > 0] * 0.49)
     assert np.allclose(table["diameter_um"], 2 * np.sqrt(table["area_um2"] / np.pi))
+
+
+def test_absorb_fragments_merges_small_pieces_within_reach():
+    """Reach r joins objects across gaps of up to r - 1 pixels: a 3 x 3 piece 1 px from a 30 x 30
+    object joins it at reach 2, not at reach 1; a 2 x 2 piece touching the 3 x 3 one ends in the
+    big object with it (a chain of merges); a 12 x 12 object 5 px away joins only at reach 6 and
+    only when 144 px is under the fraction of 900 px."""
+    labels = np.zeros((60, 80), dtype=np.int32)
+    labels[10:40, 10:40] = 1  # big, 900 px
+    labels[20:23, 41:44] = 2  # piece, 9 px; gap of 1 px (column 40)
+    labels[45:57, 20:32] = 3  # 144 px; gap of 5 px (rows 40-44)
+    labels[20:22, 44:46] = 4  # 4 px, touching piece 2
+    out = absorb_fragments(labels, 2, 0.5)
+    assert out[21, 42] == out[21, 45] == out[20, 20] != out[50, 25] and out.max() == 2
+    assert np.array_equal(out > 0, labels > 0)
+    at_one = absorb_fragments(labels, 1, 0.5)
+    assert at_one[21, 42] == at_one[21, 45] != at_one[20, 20] and at_one.max() == 3
+    assert absorb_fragments(labels, 6, 0.5)[50, 25] == absorb_fragments(labels, 6, 0.5)[20, 20]
+    tight = absorb_fragments(labels, 6, 0.1)  # 144 / 900 = 0.16: stays; 9 / 900: joins
+    assert tight[50, 25] != tight[20, 20] == tight[21, 42] == tight[21, 45]  # 4 / 9 > 0.1: via 2
+    assert np.array_equal(absorb_fragments(labels, 0, 0.5), labels)
+
+
+@given(st.integers(0, 10_000), st.integers(1, 4), st.floats(0.01, 0.5))
+@settings(max_examples=40, deadline=None)
+def test_absorb_fragments_only_merges(seed, reach, fraction):
+    """On random blobs: the foreground is unchanged, labels run 1..m with m <= n, every new
+    object is a union of old ones, and no kept object is within reach of one more than
+    1 / fraction times larger."""
+    rng = np.random.default_rng(seed)
+    blobs = ndimage.gaussian_filter(rng.random((64, 64)), 2.0) > 0.52
+    labels = ndimage.label(blobs)[0]
+    out = absorb_fragments(labels, reach, fraction)
+    assert np.array_equal(out > 0, labels > 0)
+    assert set(np.unique(out[out > 0])) == set(range(1, out.max() + 1)) and out.max() <= labels.max()
+    for k in range(1, labels.max() + 1):
+        assert len(np.unique(out[labels == k])) == 1
+    before = np.bincount(labels.ravel())
+    reach_disk = skdisk(reach).astype(bool)
+    for k in range(1, labels.max() + 1):
+        own = labels == k
+        near = np.unique(labels[ndimage.binary_dilation(own, reach_disk) & ~own])
+        near = near[near > 0]
+        largest_after = before[np.unique(labels[out == out[own][0]])].max()
+        if near.size and before[k] < fraction * before[near].max():  # merged into something larger
+            assert largest_after * fraction > before[k]
+        else:  # kept: the largest of its new object
+            assert largest_after == before[k]

@@ -171,6 +171,21 @@ properties:
             description: >-
               a marker whose watershed region is smaller than this fraction of the component's largest region
               is dropped (dimensionless; 0 = keep all)
+          absorb_um:
+            type: number
+            minimum: 0
+            maximum: 50
+            default: 0.0
+            description: >-
+              an object within this distance of one more than 1 / absorb_fraction times its area is
+              merged into it, as a piece cut off at the threshold (um; 0 = never)
+          absorb_fraction:
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            default: 0.05
+            description: >-
+              largest area ratio of a merged piece to its neighbour (dimensionless)
           min_peak_um:
             type: number
             minimum: 0
@@ -452,6 +467,21 @@ properties:
             description: >-
               a marker whose watershed region is smaller than this fraction of the component's largest region
               is dropped (dimensionless; 0 = keep all)
+          absorb_um:
+            type: number
+            minimum: 0
+            maximum: 50
+            default: 4.0
+            description: >-
+              an object within this distance of one more than 1 / absorb_fraction times its area is
+              merged into it, as a piece cut off at the threshold (um; 0 = never)
+          absorb_fraction:
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            default: 0.05
+            description: >-
+              largest area ratio of a merged piece to its neighbour (dimensionless)
           min_peak_um:
             type: number
             minimum: 0

@@ -23,7 +23,7 @@ from scipy import ndimage
 from skimage.feature import peak_local_max
 from skimage.filters import threshold_otsu
 from skimage.measure import block_reduce
-from skimage.morphology import h_maxima, remove_small_objects
+from skimage.morphology import disk, h_maxima, remove_small_objects
 from skimage.segmentation import clear_border, relabel_sequential, watershed
 
 from tangle.images.masks import fill_holes
@@ -44,7 +44,10 @@ class SegmentParams:
     rise above the saddle to a higher peak, as a fraction of the component's highest elevation (0
     disables this condition); ``min_region_fraction``: a marker whose watershed region is smaller
     than this fraction of the component's largest region is dropped (a branch tip, not a
-    cluster); ``min_peak_um``: a marker's minimum distance to the background; ``min_diameter_um``:
+    cluster); ``min_peak_um``: a marker's minimum distance to the background; ``absorb_um``,
+    ``absorb_fraction``: an object within ``absorb_um`` of one more than 1 / ``absorb_fraction``
+    times its area is taken as a piece of it cut off at the threshold (a thin bud neck at low
+    magnification) and merged into it (0 = never; :func:`absorb_fragments`); ``min_diameter_um``:
     size filter on the equivalent diameter;
     ``drop_border``: drop objects touching the field's edge; ``flat_field_block_px``: block size of
     the illumination fit; ``background_k``, ``near_um``: see :func:`object_threshold`.
@@ -58,6 +61,8 @@ class SegmentParams:
     watershed_depth: float = 0.35
     min_region_fraction: float = 0.0
     min_peak_um: float = 4.0
+    absorb_um: float = 0.0
+    absorb_fraction: float = 0.05
     min_diameter_um: float = 6.0
     drop_border: bool = True
     flat_field_block_px: int = 32
@@ -79,6 +84,8 @@ class SegmentParams:
             raise ValueError("need core_scale in (0, 2] and min_region_fraction in [0, 1)")
         if not self.min_peak_um >= 0 or not self.min_diameter_um >= 0:
             raise ValueError("min_peak_um and min_diameter_um must be >= 0")
+        if not 0.0 <= self.absorb_um <= 50.0 or not 0.0 < self.absorb_fraction < 1.0:
+            raise ValueError("need absorb_um in [0, 50] um and absorb_fraction in (0, 1)")
         if not self.background_k > 0 or not self.near_um > 0:
             raise ValueError("background_k and near_um must be > 0")
         if self.flat_field_block_px < 4:
@@ -205,6 +212,45 @@ def _deep(peaks: np.ndarray, elevation: np.ndarray, depth: float) -> np.ndarray:
     return peaks[keep][hit[keep] > 0]
 
 
+def absorb_fragments(labels: np.ndarray, reach_px: int, fraction: float) -> np.ndarray:
+    """Merge every object into the largest object within ``reach_px`` pixels of it (a disk: across
+    a gap of up to ``reach_px - 1`` background pixels) when its area is below ``fraction`` of that
+    object's; chains of merges end at the largest.
+
+    Parameters
+    ----------
+    labels : (rows, cols) int array
+        Objects 1..n, 0 = background.
+    reach_px : int
+        Gap (pixels) across which a fragment belongs to a neighbour; 0 merges nothing.
+    fraction : float
+        Largest area ratio fragment / neighbour that is merged.
+
+    Returns
+    -------
+    int32 array
+        The labels after merging, relabelled 1..m in the order of their smallest old label.
+    """
+    labels = np.asarray(labels)
+    if reach_px <= 0 or labels.max() == 0:
+        return labels.astype(np.int32)
+    areas = np.bincount(labels.ravel())
+    host = np.arange(len(areas))
+    reach = disk(reach_px).astype(bool)
+    for k, box in enumerate(ndimage.find_objects(labels), start=1):
+        if box is None:
+            continue
+        wide = tuple(slice(max(b.start - reach_px, 0), b.stop + reach_px) for b in box)
+        own = labels[wide] == k
+        near = np.unique(labels[wide][ndimage.binary_dilation(own, reach) & ~own])
+        near = near[near > 0]
+        if near.size and areas[k] < fraction * areas[near].max():
+            host[k] = near[np.argmax(areas[near])]
+    while not np.array_equal(host[host], host):  # a host that is itself merged passes its fragments on
+        host = host[host]
+    return relabel_sequential(host[labels])[0].astype(np.int32)
+
+
 def segment_clusters(transmission: np.ndarray, params: SegmentParams, pixel_um: float) -> np.ndarray:
     """Cluster labels (int32, 0 = background, 1..n) of a transmission image (rows, cols).
 
@@ -229,6 +275,7 @@ def segment_clusters(transmission: np.ndarray, params: SegmentParams, pixel_um: 
     min_area = math.pi * (0.5 * params.min_diameter_um / pixel_um) ** 2
     mask = remove_small_objects(fill_holes(dark > level), max_size=int(min_area))
     labels = split_touching(mask, dark, params, pixel_um)
+    labels = absorb_fragments(labels, int(round(params.absorb_um / pixel_um)), params.absorb_fraction)
     areas = np.bincount(labels.ravel())
     small = np.flatnonzero(areas < min_area)
     labels[np.isin(labels, small[small > 0])] = 0

@@ -75,7 +75,7 @@ STRAINS = tuple(SIZE_CONDITIONS)  # Figure 5c, 5d
 SCAR_STRAINS = ("ace2", "ace2 rsr1")  # Figure S5 and the cell sizes
 GROUPS = STRAINS + TUBES
 SIZE_KINDS = ("area", "radius", "diameter")
-GROUP_SEGMENT = SegmentParams(min_diameter_um=10.0, elevation="darkness", watershed_depth=0.1)
+GROUP_SEGMENT = SegmentParams(min_diameter_um=10.0, elevation="darkness", watershed_depth=0.1, absorb_um=4.0)
 
 
 def slug(name: str) -> str:
