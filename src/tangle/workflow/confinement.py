@@ -183,7 +183,7 @@ def agitation_tables(bodies: dict[int, Body], selection: Selection, cfg: Confine
         effects = {"translate", "rotate"} | ({"collide_reject_volume"} if ids else set())
         scene = Scene(f"agitate-{selection.target}-{name}",
                       (bodies[selection.target], *[bodies[b] for b in ids]), effects)
-        res = agitate(scene, agit, seed, progress=f"replicates of scene {name}")
+        res = agitate(scene, agit, seed, progress=f"chunks of replicates of scene {name}")
         scale = cfg.cell_length_um ** 2
         lags = np.arange(len(res.msd))
         msd_rows.append(pd.DataFrame({"scene": name, "n_interactions": len(ids), "lag_steps": lags,
