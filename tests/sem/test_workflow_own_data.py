@@ -159,6 +159,7 @@ def _check_look(r: Path, look, shape, voxel_um: float, source: str, path: str) -
     log = (r / "logs/sem_cells.log").read_text()
     assert f"preflight of {source}: {'x'.join(map(str, shape))} voxels" in log
     assert f"appearance {walls} on {resin} resin (detected)" in log and path in log
+    assert "labelled at a smoothing of 0.2 um" in log  # drawn cells are smooth, not textured
     model = io.read_provenance(r / "sem/bond_model.pkl")["appearance"]
     assert (model["walls"], model["resin"]) == look and "sem_cells" in model["from"]
     labels = tifffile.imread(r / "sem/labels.tif")

@@ -426,7 +426,8 @@ def segment_input(cfg: SemConfig, seed: int, stack: Stack, labels_path, plan_pat
         cells, record = find_cells(stack, labels, cfg.segment(), seed, in_memory=memory,
                                    core_voxels=cfg.block_voxels)
     labels.attrs["segmentation"] = record.to_attrs()
-    log.info("%d cells; appearance %s", record.n_cells, record.appearance.describe())
+    log.info("%d cells; appearance %s; labelled at a smoothing of %g um", record.n_cells,
+             record.appearance.describe(), record.smooth_um)
     return InputCells(cells, labels, record, report)
 
 
