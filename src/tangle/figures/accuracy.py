@@ -44,7 +44,7 @@ def draw(tables: dict, context: FigureContext):
         ax.set_xscale("log")
         if (group["error"] > 0).any():
             ax.set_yscale("log")
-        _minor_labels(ax, group["error"])
+        _minor_labels(ax, group)
         ax.set_xlabel(group["cost_label"].iloc[0])
         ax.set_ylabel(textwrap.fill(group["error_label"].iloc[0], 40))
         ax.set_title(textwrap.fill(panel, 45), fontsize=9)
@@ -65,12 +65,12 @@ def _legend(ax, n_knobs: int) -> None:
         ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.18), fontsize=6, frameon=False)
 
 
-def _minor_labels(ax, errors: pd.Series) -> None:
-    """No labels on minor ticks (they crowd), but on a log error axis spanning under a decade,
+def _minor_labels(ax, group: pd.DataFrame) -> None:
+    """No labels on minor ticks (they crowd), but on a log axis whose points span under a decade,
     which would otherwise show one label or none."""
-    ax.xaxis.set_minor_formatter(NullFormatter())
-    positive = errors[np.isfinite(errors) & (errors > 0)]
-    if len(positive) and np.log10(positive.max() / positive.min()) >= 1.0:
-        ax.yaxis.set_minor_formatter(NullFormatter())
-    else:
-        ax.tick_params(axis="y", which="minor", labelsize=6)
+    for axis, values in ((ax.xaxis, group["cost"]), (ax.yaxis, group["error"])):
+        positive = values[np.isfinite(values) & (values > 0)]
+        if len(positive) and np.log10(positive.max() / positive.min()) >= 1.0:
+            axis.set_minor_formatter(NullFormatter())
+        else:
+            axis.set_tick_params(which="minor", labelsize=6)

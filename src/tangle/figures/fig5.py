@@ -101,6 +101,8 @@ def _ne_panel(ax, counts: pd.DataFrame, tests: pd.DataFrame) -> None:
     )
     for k, name in enumerate(names):
         _stars(ax, k, max(high[k], ne[k] + (err or 0)) + 0.01, tests, name)
+        if ne[k] == 0:  # a bar of height zero, told from a missing one
+            ax.text(k - 0.12, 0.0, "0", ha="center", va="bottom", fontsize=7)
     ax.set_xticks(x, [f"{n.replace(' ', chr(10))}\n(N = {int(by.at[n, 'N'])})" for n in names], fontsize=7)
     ax.set_ylabel("entangled share n_e (dimensionless)")
     # head room above the stars for the legend (upper right)
