@@ -141,7 +141,7 @@ def look_smooth_um(smooth_um: float, appearance: Appearance, voxel_um) -> float:
     :data:`TEXTURE_SMOOTH_VOXELS` of the largest voxel side for textured filled cells: oriented
     walls "none" (no walls or septa to keep thin) and a cytoplasm whose contrast against the resin
     is under :data:`TEXTURED_CONTRAST` of its own spread (``interior_contrast`` of
-    :func:`~tangle.sem.appearance.wall_statistics`; confocal nuclei score about 1.6, smooth
+    :func:`~tangle.sem.appearance.wall_statistics`; confocal nuclei score 1.3 to 1.6, smooth
     synthetic and drawn cells 10 or more)."""
     textured = appearance.stats.get("interior_contrast", math.nan) < TEXTURED_CONTRAST
     if appearance.oriented_walls == "none" and textured:
