@@ -78,10 +78,10 @@ def _blocks(ax, blocks: pd.DataFrame) -> None:
 
 def _knobs(ax, knobs: pd.DataFrame) -> None:
     inside = knobs["within_morphology"].astype(bool)
-    ax.scatter(knobs.loc[inside, "mean_z"], knobs.loc[inside, "share_z2"], c="tab:blue",
-               label="packing within the published range")
-    ax.scatter(knobs.loc[~inside, "mean_z"], knobs.loc[~inside, "share_z2"], c="0.6",
-               label="packing outside it")
+    for chosen, colour, label in ((inside, "tab:blue", "packing within the published range"),
+                                  (~inside, "0.6", "packing outside it")):
+        if chosen.any():
+            ax.scatter(knobs.loc[chosen, "mean_z"], knobs.loc[chosen, "share_z2"], c=colour, label=label)
     placed = []
     for _, k in knobs.sort_values(["share_z2", "mean_z"]).iterrows():
         x, y = k["mean_z"], k["share_z2"]
