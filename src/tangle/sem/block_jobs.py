@@ -36,7 +36,7 @@ import zarr
 from tangle import io
 from tangle.progress import track
 from tangle.sem.analysis import blockwise_shapes
-from tangle.sem.blocks import BlockPlan, OwnedCells, owned_cells, write_owned
+from tangle.sem.blocks import BlockPlan, OwnedCells, block_count, owned_cells, write_owned
 from tangle.sem.blockwise_chain import (
     ShapeSums,
     block_contact_sums,
@@ -82,11 +82,6 @@ def weighted_groups(weights, n_groups: int) -> list[np.ndarray]:
     else:  # no weight: equal counts
         group = np.arange(len(w)) * n_groups // max(len(w), 1)
     return [np.flatnonzero(group == g) for g in range(n_groups)]
-
-
-def block_count(shape, core_voxels: int) -> int:
-    """How many blocks of core side ``core_voxels`` tile a stack of ``shape``."""
-    return int(np.prod([len(range(0, int(s), core_voxels)) for s in shape]))
 
 
 # ---- the plan -------------------------------------------------------------------------------------

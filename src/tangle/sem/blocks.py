@@ -61,6 +61,12 @@ def core_blocks(shape, core):
         yield tuple(slice(a, min(a + c, s)) for a, c, s in zip(st, core, shape, strict=True))
 
 
+def block_count(shape, core_voxels: int) -> int:
+    """How many blocks of core side ``core_voxels`` tile a stack of ``shape`` (those of
+    :func:`core_blocks`)."""
+    return math.prod(len(range(0, int(s), core_voxels)) for s in shape)
+
+
 def with_halo(core, halo, shape):
     """The core slices grown by ``halo`` voxels per axis, clipped to ``shape``."""
     return tuple(

@@ -20,6 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from tangle.sem.blocks import block_count
+
 
 @dataclass(frozen=True)
 class StageCosts:
@@ -69,10 +71,6 @@ class StagePlan:
     mem_mb: float
 
 
-def _blocks(shape, core: int):
-    return [len(range(0, int(s), core)) for s in shape]
-
-
 def plan_stages(shape, voxel_um: float, core_voxels: int, block_jobs: int, halo_um: float = 14.0,
                 costs: StageCosts = MEASURED) -> list[StagePlan]:
     """The stages of the blockwise chain of a stack of ``shape`` voxels of ``voxel_um`` (um) in
@@ -80,7 +78,7 @@ def plan_stages(shape, voxel_um: float, core_voxels: int, block_jobs: int, halo_
     if block_jobs < 1 or core_voxels < 16 or not voxel_um > 0:
         raise ValueError(f"block_jobs={block_jobs} (>= 1), core_voxels={core_voxels} (>= 16) and "
                          f"voxel_um={voxel_um} (> 0) out of range")
-    n_blocks = int(np.prod(_blocks(shape, core_voxels)))
+    n_blocks = block_count(shape, core_voxels)
     per_job = math.ceil(n_blocks / block_jobs)
     jobs = min(block_jobs, n_blocks)
     halo = math.ceil(halo_um / voxel_um)
