@@ -221,7 +221,7 @@ def pypde_configs(quick):
     """(n_cells, index into pypde_solvers)."""
     if quick:
         return [(n, 0) for n in (200, 400, 800)] + [(200, 2), (400, 2), (200, 6)]
-    configs = [(n, 0) for n in (200, 300, 400, 600, 800, 1200, 1600, 2400)]
+    configs = [(n, 0) for n in (200, 300, 400, 600, 800, 1200, 1600, 2400, 3200, 3600)]
     configs += [(n, i) for n in (200, 400, 800, 1200) for i in (2, 6)]
     configs += [(n, i) for n in (200, 400) for i in (1, 3, 4, 5, 7, 8)]
     return configs
@@ -232,13 +232,14 @@ def fig4b(quick):
     difference of the traversal times against a finer reference setting (and equal statuses)."""
     numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
     settings = {  # name: (n_cells, dt, dt levels, h-Richardson, implicit D)
-        "config today": (2500, 0.01, 2, False, False),
-        "proposed": (2000, 0.08, 3, True, True),
+        "config before issue 16": (2500, 0.01, 2, False, False),
+        "config/config.yaml": (2000, 0.08, 3, True, True),
+        "coarsest within 0.1%": (1500, 0.08, 3, True, True),
         # quick: 1.5 h and 1.33 dt finer (faces still on both grids), full: 2 h, 2 dt finer
         "reference": (3000, 0.06, 3, True, True) if quick else (4000, 0.04, 3, True, True),
     }
     if quick:
-        del settings["config today"]
+        del settings["config before issue 16"]
     tables, walls = {}, {}
     for name, (n, dt, levels, xh, imp) in settings.items():
         disc, tunnel = tangle_settings(n, dt, levels, xh, imp)
