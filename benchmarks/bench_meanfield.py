@@ -334,7 +334,8 @@ def main() -> int:
         f"Mode: {'--quick' if args.quick else 'full'}; total wall time "
         f"{time.perf_counter() - wall_start:.0f} s. Load average (1, 5, 15 min) at start "
         f"{', '.join(f'{x:.2f}' for x in load_start)}, at end "
-        f"{', '.join(f'{x:.2f}' for x in load_end)} (2 cores, shared). numba {numba.__version__}, "
+        f"{', '.join(f'{x:.2f}' for x in load_end)} ({os.cpu_count()} cores; the load average "
+        f"says how busy they were). numba {numba.__version__}, "
         f"py-pde {pde.__version__}.",
         "",
         f"Problem: equation 1 with K = 1, D0 = 0.01, phi_s = 0.3, phi_max = 0.5 on a sphere of "
