@@ -10,9 +10,12 @@
 3. Figure 5 + S5 + 2a at the paper's N on 2 worker processes (generation and measurement timed
    apart; the target is the measurement), with the accuracy against truth: detection F1, median
    diameter error, n_e against the truth's binomial interval, bud-scar angle error, t and z.
+4. The measured minus the designed t of Figure 5c, 5d and S5 over six more seeds, beside the paper's
+   rounding of each t (how far measurement noise alone moves a t).
 
 ``--quick`` runs 3. at reduced N (a third of the colour clusters, a fifth of the Figure 5c, 5d
-groups). Writes benchmarks/results/images.md with the machine load.
+groups) and 4. on three seeds without the sizes. Writes benchmarks/results/images.md with the
+machine load.
 """
 
 from __future__ import annotations
@@ -32,6 +35,7 @@ from tangle.images.colour import ColourParams, classify, colour_fractions
 from tangle.images.fields import ColourFieldParams, ColourScenario, colour_field
 from tangle.images.measure import detection_scores, match_objects, measure_clusters
 from tangle.images.segment import SegmentParams, segment_clusters
+from tangle.paper import reported
 from tangle.workflow.images import (
     CONDITIONS,
     SCAR_STRAINS,
@@ -308,6 +312,64 @@ def study_section(quick: bool) -> list[str]:
     return lines + [""]
 
 
+def _seed_job(job):
+    kind, name, cfg, seed = job
+    return kind, name, seed, STEPS[kind](cfg, seed, name)
+
+
+def seed_t_values(cfg: ImagesConfig, seeds, with_sizes: bool) -> pd.DataFrame:
+    """Design and measured pooled t of Figure S5 (angles, cell diameters) and, ``with_sizes``,
+    Figure 5c, 5d for every seed (2 worker processes): one row per (seed, key)."""
+    jobs = [("scars", s, cfg, seed) for seed in seeds for s in SCAR_STRAINS]
+    if with_sizes:
+        jobs += [("strain", s, cfg, seed) for seed in seeds for s in STRAINS]
+    parts = {}
+    with ProcessPoolExecutor(2) as pool:
+        for kind, _, seed, tables in pool.map(_seed_job, jobs):
+            parts.setdefault((kind, seed), []).append(tables)
+    rows = []
+    for seed in seeds:
+        sc = {k: _join([t[k] for t in parts[("scars", seed)]]) for k in ("scars", "truth", "cells")}
+        angles = angle_panels(sc["scars"], sc["truth"], sc["cells"])
+        for key, table in (("figS5_t", angles["tests"]), ("figS5_cell_t", angles["cell_test"])):
+            r = table.iloc[0]
+            rows.append({"seed": seed, "key": key, "design": r["t_design"], "measured": r["t_pooled"]})
+        if with_sizes:
+            g = {k: _join([t[k] for t in parts[("strain", seed)]]) for k in ("groups", "design")}
+            for r in size_panels(cfg, g["groups"], g["design"])["comparisons"].to_dict("records"):
+                rows.append({"seed": seed, "key": f"{r['figure']}_t", "design": r["t_design"],
+                             "measured": r["t_pooled"]})
+    return pd.DataFrame(rows)
+
+
+def seed_section(quick: bool) -> list[str]:
+    """How far the measurement moves each t, over seeds, beside the paper's rounding."""
+    seeds = (11, 12, 13) if quick else (11, 12, 13, 14, 15, 16)
+    t0 = time.perf_counter()
+    table = seed_t_values(study_config(quick), seeds, with_sizes=not quick)
+    table["shift"] = table["measured"] - table["design"]
+    lines = [
+        f"## 4. Measured minus designed t over {len(seeds)} seeds ({time.perf_counter() - t0:.0f} s)",
+        "",
+        "Each seed draws new synthetic inputs from the paper's summary statistics (the design's t is "
+        "the paper's by construction) and measures them. The paper prints each t to its last digit: "
+        "'within rounding' means |shift| <= half a unit of that digit."
+        + (" Sizes left out in --quick." if quick else ""),
+        "",
+        "| t | paper | half a unit of its last digit | mean shift | sd of shift | max abs shift | "
+        "seeds within rounding |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for key, g in table.groupby("key", sort=False):
+        value = reported(key).value
+        half = 0.5 * 10.0 ** -len(f"{abs(float(value))}".split(".")[1])
+        lines.append(
+            f"| {key} | {value} | {half:g} | {g['shift'].mean():+.3f} | {g['shift'].std():.3f} | "
+            f"{g['shift'].abs().max():.3f} | {int((g['shift'].abs() <= half).sum())} of {len(g)} |"
+        )
+    return lines + [""]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true")
@@ -323,6 +385,7 @@ def main():
     ]
     lines += speed_section()
     lines += study_section(args.quick)
+    lines += seed_section(args.quick)
     load1 = os.getloadavg()
     lines += [
         f"Load average at end {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f}; "
