@@ -42,6 +42,14 @@ def load() -> str:
     return ", ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
+def settle(below: float = 0.5, longest_s: float = 300.0) -> None:
+    """Wait until the 1-minute load average, raised by the untimed stack build just before, falls
+    below ``below`` (at most ``longest_s``), so that 'load before' says what the timed run met."""
+    start = time.time()
+    while os.getloadavg()[0] >= below and time.time() - start < longest_s:
+        time.sleep(5)
+
+
 def workflow_copy(dest: Path, side_voxels: int, voxel_um: float, block_jobs: int) -> Path:
     dest.mkdir(parents=True)
     for name in ("Snakefile", "workflow", "config"):
@@ -121,6 +129,7 @@ def main():
         name = f"{jobs} job{'s' * (jobs > 1)}, {cores} core{'s' * (cores > 1)}"
         work = workflow_copy(scratch / f"run{k}", args.side_voxels, args.voxel_um, jobs)
         snakemake(work, "sem_calibrate", 2)  # the stack and the bond model, untimed
+        settle()
         before, start = load(), time.time()
         wall = snakemake(work, "sem_branches", cores)
         runs[name] = {"work": work, "wall": wall, "load": (before, load()),

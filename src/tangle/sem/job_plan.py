@@ -44,18 +44,18 @@ class StageCosts:
     source: str
 
 
-# benchmarks/results/sem_jobs.md: `bench_sem_jobs.py --side-voxels 512 --runs 1:1,4:2` on an idle
-# two-core machine (a synthetic 512^3 stack of 0.25 um voxels, 7935 cells, blocks of 192^3),
-# from the Snakemake benchmark files of its four-job run, job start-up included
+# benchmarks/results/sem_jobs.md: `bench_sem_jobs.py --side-voxels 512 --runs 1:1,4:1,4:2` on an
+# idle two-core machine (a synthetic 512^3 stack of 0.25 um voxels, 7935 cells, blocks of 192^3),
+# from the Snakemake benchmark files of its four-job run on one core, job start-up included
 MEASURED = StageCosts(
-    plan_s=70.2,
-    cells_ns=608.2,
-    contacts_ns=428.0,
-    cells_merge_ns=288.1,
-    bonds_ns=51.3,
-    geometry_ms_per_cell=15.73,
-    block_bytes_per_voxel=38.6,
-    geometry_peak_mb=844.7,
+    plan_s=37.1,
+    cells_ns=421.3,
+    contacts_ns=383.7,
+    cells_merge_ns=224.1,
+    bonds_ns=48.4,
+    geometry_ms_per_cell=14.25,
+    block_bytes_per_voxel=61.4,
+    geometry_peak_mb=910.0,
     cells_per_um3=7935 / 128.0**3,
     source="benchmarks/results/sem_jobs.md",
 )
