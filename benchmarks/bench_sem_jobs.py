@@ -2,9 +2,9 @@
 jobs per stage on C cores, on the same synthetic stack, in one benchmark run.
 
 Run as ``python benchmarks/bench_sem_jobs.py [--side-voxels 512] [--runs 1:1,4:2] [--output F]``:
-one copy of the workflow per run in a scratch folder, each first builds the synthetic stack and
-the bond model (untimed, the same seeded files in all), then ``snakemake sem_branches`` is timed
-with ``sem.block_jobs: J`` on C cores for every ``J:C`` of ``--runs`` (every stack blockwise:
+one copy of the workflow per run in a scratch folder; the first builds the synthetic stack and the
+bond model (untimed), the others copy them, then ``snakemake sem_branches`` is timed with
+``sem.block_jobs: J`` on C cores for every ``J:C`` of ``--runs`` (every stack blockwise:
 ``max_in_memory_voxels: 0``). Writes ``benchmarks/results/sem_jobs.md`` (or ``F``): wall times and
 their ratios to the first run, every job's seconds and peak memory (Snakemake's benchmark files),
 whether each run's tables and meshes are byte-identical to the first's, the per-voxel costs that
@@ -33,6 +33,7 @@ REPO = Path(__file__).resolve().parents[1]
 RESULTS = REPO / "benchmarks" / "results" / "sem_jobs.md"
 SEM_RESULTS = REPO / "benchmarks" / "results" / "sem.md"  # gets the projection section
 CORE = 192  # sem.block_voxels of config/config.yaml
+STACK_FILES = ("synthetic", "bond_model.pkl")  # results/sem/ entries the runs share
 TABLES = ("sem/cells.csv", "sem/cell_branches.csv", "sem/bonds.csv", "sem/branches.csv",
           "sem/penetrations.csv",
           "figures/fig2/panel_f_coordination.csv", "sem/labels.tif")
@@ -59,6 +60,15 @@ def workflow_copy(dest: Path, side_voxels: int, voxel_um: float, block_jobs: int
         f"sem:\n  side_um: {side_voxels * voxel_um}\n  synthetic_voxel_um: {voxel_um}\n"
         f"  max_in_memory_voxels: 0\n  block_jobs: {block_jobs}\n")
     return dest
+
+
+def share_stack(first: Path, work: Path) -> None:
+    """Copy the first run's seeded stack and bond model into ``work`` (modification times kept, so
+    Snakemake takes them as built)."""
+    for name in STACK_FILES:
+        src, dest = first / "results" / "sem" / name, work / "results" / "sem" / name
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        (shutil.copytree if src.is_dir() else shutil.copy2)(src, dest)
 
 
 def snakemake(workdir: Path, target: str, cores: int) -> float:
@@ -128,7 +138,9 @@ def main():
     for k, (jobs, cores) in enumerate(plan):
         name = f"{jobs} job{'s' * (jobs > 1)}, {cores} core{'s' * (cores > 1)}"
         work = workflow_copy(scratch / f"run{k}", args.side_voxels, args.voxel_um, jobs)
-        snakemake(work, "sem_calibrate", 2)  # the stack and the bond model, untimed
+        if k:
+            share_stack(scratch / "run0", work)
+        snakemake(work, "sem_calibrate", 2)  # the stack and the bond model (first run), untimed
         settle()
         before, start = load(), time.time()
         wall = snakemake(work, "sem_branches", cores)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from tangle.images.cells import ScarStackParams, scar_stack
+from tangle.images.compose import CrowdedField, place_discs
 from tangle.images.counting import colour_clusters, truth_counts
 from tangle.images.fields import (
     ColourFieldParams,
@@ -112,3 +113,29 @@ def test_scar_stack_truth_geometry():
     assert st.a_um == pytest.approx(3.5) and st.b_um == pytest.approx(3.5 / 1.2)
     assert np.linalg.norm(st.axis) == pytest.approx(1.0)
     assert st.image.max() > 0.5 and st.image.dtype == np.float32
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_place_discs_fits_two_large_discs(seed):
+    """Two discs of 44% of the field's side each fit only near opposite corners: random sequential
+    placement from a bad first disc fails (4 of these 40 seeds without restarts), the restarts
+    place every seed, and the placement keeps the discs inside and apart."""
+    radii, side = np.array([896.0, 890.0]), 4096.0
+    centres = place_discs(radii, (side, side), np.random.default_rng(seed))
+    assert np.all(centres - radii[:, None] >= 0) and np.all(centres + radii[:, None] <= side)
+    assert np.hypot(*(centres[0] - centres[1])) >= radii.sum() * 1.05
+
+
+def test_place_discs_without_restarts_can_fail_and_reports_it():
+    failed = 0
+    for seed in range(40):
+        try:
+            place_discs([896.0, 890.0], (4096.0, 4096.0), np.random.default_rng(seed), restarts=0)
+        except CrowdedField as err:
+            assert "too crowded" in str(err)
+            failed += 1
+    assert failed > 0
+    # five such discs never fit: their centres lie in a square of side 2304 um, where five points
+    # are at most 2304 / sqrt(2) = 1629 um apart, below the 1882 um they need
+    with pytest.raises(CrowdedField, match="too crowded"):
+        place_discs([896.0] * 5, (4096.0, 4096.0), np.random.default_rng(0), restarts=3)

@@ -159,28 +159,39 @@ class CrowdedField(ValueError):
 
 
 def place_discs(
-    radii_um, field_um, rng: np.random.Generator, gap: float = 0.05, attempts: int = 400
+    radii_um, field_um, rng: np.random.Generator, gap: float = 0.05, attempts: int = 400, restarts: int = 50
 ) -> np.ndarray:
-    """Centres (um, y x) for discs of ``radii_um`` (placed largest first) inside the field, no two
-    closer than (r_i + r_j)(1 + gap). Raises :class:`CrowdedField` when the field is too crowded."""
+    """Centres (um, y x) for discs of ``radii_um`` inside the field, no two closer than
+    (r_i + r_j)(1 + gap): random sequential placement, largest first, ``attempts`` draws per disc;
+    when a disc finds no room the placement starts again (at most ``restarts`` times: a few large
+    discs fit only where the first ones left room, near the corners). Raises
+    :class:`CrowdedField` when no placement fits."""
     radii = np.asarray(radii_um, dtype=np.float64)
     field_um = np.asarray(field_um, dtype=np.float64)
-    order = np.argsort(-radii)
+    if radii.size and np.any(2 * radii.max() >= field_um):
+        raise ValueError(f"a disc of radius {radii.max():.1f} um does not fit a field of {field_um} um")
+    for _ in range(restarts + 1):
+        centres = _sequential_placement(radii, field_um, rng, gap, attempts)
+        if centres is not None:
+            return centres
+    raise CrowdedField(
+        f"field of {field_um} um too crowded to place {radii.size} discs in {restarts + 1} tries; "
+        "use more fields or a lower coverage"
+    )
+
+
+def _sequential_placement(radii, field_um, rng, gap: float, attempts: int) -> np.ndarray | None:
+    """One random sequential placement (see :func:`place_discs`), or None if a disc found no room."""
     centres = np.full((radii.size, 2), np.nan)
     placed_c, placed_r = np.empty((0, 2)), np.empty(0)
-    for i in order:
+    for i in np.argsort(-radii):
         r = radii[i]
-        if np.any(2 * r >= field_um):
-            raise ValueError(f"a disc of radius {r:.1f} um does not fit a field of {field_um} um")
         for _ in range(attempts):
             c = r + rng.random(2) * (field_um - 2 * r)
             if placed_r.size == 0 or np.all(np.hypot(*(placed_c - c).T) >= (placed_r + r) * (1 + gap)):
                 break
         else:
-            raise CrowdedField(
-                f"field of {field_um} um too crowded to place {radii.size} discs; "
-                "use more fields or a lower coverage"
-            )
+            return None
         centres[i] = c
         placed_c, placed_r = np.vstack([placed_c, c]), np.append(placed_r, r)
     return centres
