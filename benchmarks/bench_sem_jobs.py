@@ -181,7 +181,11 @@ def main():
         f"### Projected wall time at {args.voxel_um} um voxels (tangle.sem.job_plan, these costs)", "",
         "Assumptions: the costs above (one core per job, the measurement stack's cell density and "
         "look), one job per core and stage, every block counted whole, the plan and the merges one "
-        "after another on one core, no file-system contention between jobs.", "",
+        "after another on one core, no file-system contention between jobs. At 50 nm the paper's "
+        "cells are five times wider in voxels: its 4000^3 cube binned 5x to 0.25 um is the 800^3 row; "
+        "the 4000^3 row is a 1 mm cube at 0.25 um. 'serial_hours' is the whole chain on one core. "
+        "Beyond about 16 cores the serial merges dominate (the label-volume write of the cells merge "
+        "is most of it).", "",
         projection_table(cubes, args.voxel_um, CORE, [1, 2, 16, 64, 256], costs).to_markdown(
             index=False, floatfmt=".2f"), ""]
     lines += projection
