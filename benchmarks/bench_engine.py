@@ -419,8 +419,8 @@ def main() -> None:
     warm_up(a, b, t_overlap)
     out("# Rigid-body engine benchmark (synthetic 20-cell branches, cells 12.8 x 6.4 um)")
     out()
-    out(f"Mode: {'quick' if args.quick else 'full'}; machine: {os.cpu_count()} cores shared with "
-        f"other jobs; load average (1/5/15 min) at start {start}.")
+    out(f"Mode: {'quick' if args.quick else 'full'}; machine: {os.cpu_count()} cores; load average "
+        f"(1/5/15 min) at start {start} (each section gives its own).")
     out()
     tangle_rows, man_rows = overlap_section(out, a, b, t_overlap, args.quick)
     drag_section(out, a, b, t_contact, u, tangle_rows, man_rows, args.quick)

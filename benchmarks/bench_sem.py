@@ -348,8 +348,8 @@ def write_quick(lines: list[str]) -> str:
 def quick(core: int) -> None:
     start = load()
     t0 = time.perf_counter()
-    lines = ["## Quick run\n", "Machine: 2 cores shared with other jobs, one thread (NUMBA_NUM_THREADS=1 "
-             "recommended); numba kernels compiled before timing.\n"]
+    lines = ["## Quick run\n", f"Machine: {os.cpu_count()} cores (load below), one thread "
+             "(NUMBA_NUM_THREADS=1 recommended); numba kernels compiled before timing.\n"]
     model_params = SyntheticParams(side_um=32.0, voxel_um=(0.5,) * 3)
     model = calibrate([generate(model_params, 1, i, "bench-cal") for i in range(2)], ChainParams())
     bench_kernel(lines)

@@ -126,7 +126,7 @@ def main():
     lines.append(
         f"\nWall time {time.perf_counter() - t0:.0f} s on one core; load average (1, 5, 15 min) at "
         f"start {tuple(round(x, 2) for x in load0)}, at end {tuple(round(x, 2) for x in load1)} "
-        "(2-core machine shared with other jobs).\n"
+        f"({os.cpu_count()}-core machine).\n"
     )
     args.out.write_text("\n".join(lines) + "\n")
     print(f"wrote {args.out}")

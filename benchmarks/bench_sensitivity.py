@@ -107,8 +107,9 @@ def main() -> None:
     peers = kernel_peers(1 if args.quick else 3, 25, 5 if args.quick else 25)
     names = ("today", "points") if args.quick else tuple(READINGS)
     costs = reading_costs(names, (25,) if args.quick else (25, 100), 5 if args.quick else 25)
-    lines = ["# Sensitivity study benchmark", "", f"Load average at the start: {start} (2 cores, shared).",
-             "", "## Today's kernel against the protocol kernel with today's rules (same scene, CPU s)", "",
+    lines = ["# Sensitivity study benchmark", "",
+             f"Load average at the start: {start} ({os.cpu_count()} cores).", "",
+             "## Today's kernel against the protocol kernel with today's rules (same scene, CPU s)", "",
              peers.to_markdown(index=False, floatfmt=".4g"), "",
              f"Protocol / today CPU time: {peers['protocol_cpu_s'].sum() / peers['today_cpu_s'].sum():.3g} "
              f"(bit identical: {bool(peers['bit_identical'].all())}).", "",

@@ -162,8 +162,8 @@ def main():
     sub = pd.DataFrame(rows)
     pair_s = push_pair_cost(1 if args.quick else 2)
     lines = ["# Tree experiments: speed at matched accuracy", "",
-             f"Mode: {'quick' if args.quick else 'full'}; machine: {os.cpu_count()} cores shared "
-             f"with other jobs; load average (1/5/15 min) at start {start}.", "",
+             f"Mode: {'quick' if args.quick else 'full'}; machine: {os.cpu_count()} cores; "
+             f"load average (1/5/15 min) at start {start}.", "",
              "## Entanglement drag test: engine vs manifold3d, errors against the exact balls", "",
              f"Lambda = 4, theta = 90 deg; drag step {drag.step_units} units, engine voxel "
              f"{drag.voxel_units} units, estimator {drag.estimator}. Error: relative error of the "
