@@ -33,7 +33,9 @@ REPO = Path(__file__).resolve().parents[1]
 RESULTS = REPO / "benchmarks" / "results" / "sem_jobs.md"
 SEM_RESULTS = REPO / "benchmarks" / "results" / "sem.md"  # gets the projection section
 CORE = 192  # sem.block_voxels of config/config.yaml
-STACK_FILES = ("synthetic", "bond_model.pkl")  # results/sem/ entries the runs share
+# the outputs of the stack and bond-model rules the runs share (the rules' benchmark files are outputs too)
+STACK_FILES = ("sem/synthetic", "sem/bond_model.pkl", "benchmarks/sem_synthetic_stack.tsv",
+               "benchmarks/sem_calibrate.tsv")
 TABLES = ("sem/cells.csv", "sem/cell_branches.csv", "sem/bonds.csv", "sem/branches.csv",
           "sem/penetrations.csv",
           "figures/fig2/panel_f_coordination.csv", "sem/labels.tif")
@@ -66,7 +68,7 @@ def share_stack(first: Path, work: Path) -> None:
     """Copy the first run's seeded stack and bond model into ``work`` (modification times kept, so
     Snakemake takes them as built)."""
     for name in STACK_FILES:
-        src, dest = first / "results" / "sem" / name, work / "results" / "sem" / name
+        src, dest = first / "results" / name, work / "results" / name
         dest.parent.mkdir(parents=True, exist_ok=True)
         (shutil.copytree if src.is_dir() else shutil.copy2)(src, dest)
 
