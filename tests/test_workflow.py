@@ -110,10 +110,15 @@ def test_lint_has_no_lint_but_the_conda_one(tmp_path):
 
 def test_numbers_do_not_depend_on_cores_or_on_the_split_into_jobs(smoke_run, tmp_path):
     """The push-and-jiggle ensemble rerun with one core and one replicate per job gives the same
-    table, to the bit, as the smoke run (two cores, four replicates per job)."""
-    table = "results/figures/figS4/trajectories.csv"
+    rows, to the bit, as the smoke run (two cores, all three replicates in one job)."""
     workdir = copy_workflow(tmp_path / "split")
     (workdir / "split.yaml").write_text("trees:\n  block_size: 1\n")
-    proc = snakemake(workdir, table, "--cores", "1", "--configfile", "config/smoke.yaml", "split.yaml")
-    assert "trees_push" in proc.stdout + proc.stderr
-    assert (workdir / table).read_bytes() == (smoke_run / table).read_bytes()
+    kicks = (5, 10)
+    blocks = [f"results/trees/push_k{k}_b{b}.csv" for k in kicks for b in range(3)]
+    snakemake(workdir, *blocks, "--cores", "1", "--configfile", "config/smoke.yaml", "split.yaml")
+    for k in kicks:
+        one_by_one = [(workdir / f"results/trees/push_k{k}_b{b}.csv").read_text().splitlines(True)
+                      for b in range(3)]
+        together = (smoke_run / f"results/trees/push_k{k}_b0.csv").read_text().splitlines(True)
+        assert len(together) == 1 + 3 * (len(one_by_one[0]) - 1)
+        assert one_by_one[0][:1] + [row for rows in one_by_one for row in rows[1:]] == together

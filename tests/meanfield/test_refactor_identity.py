@@ -1,6 +1,8 @@
 """Issue 10 refactor: the kernels split into named steps with argument bundles give the states of
-the pre-refactor kernels bit for bit (digests and step counts recorded from the old
-``_kernels.integrate`` on these fixed inputs). Crossing times changed deliberately (interpolation
+the pre-refactor kernels (digests and step counts recorded from the old ``_kernels.integrate`` on
+these fixed inputs). Step counts and crossing times are compared bit for bit; states whose last
+bits depend on the CPU (numpy's vectorised exp and log differ between AVX2 and AVX-512 machines by
+an ulp) through moments to 1e-12. Crossing times changed deliberately (interpolation
 in log density instead of density within the crossing step): new reference numbers, and the old
 ones within O(dt^2) of them."""
 
@@ -24,7 +26,12 @@ def digest(a):
     return hashlib.sha256(np.ascontiguousarray(a, dtype=np.float64).tobytes()).hexdigest()
 
 
-def test_integrate_is_bit_identical_to_the_old_kernel():
+def moments(a):
+    """Sum, weighted sum and sum of squares over the last axis of 120 cells."""
+    return [a.sum(), (a * np.linspace(1.0, 2.0, a.shape[-1])).sum(), (a**2).sum()]
+
+
+def test_integrate_matches_the_old_kernel():
     disc = DiscretisationParams(radius=2.0, n_cells=120, dt_time_units=0.05)
     r = disc.grid.centres
     rho0 = np.vstack([np.where(r < 0.1, 0.02, 0.0), np.where(r < 0.2, 0.01, 0.0)])
@@ -32,9 +39,12 @@ def test_integrate_is_bit_identical_to_the_old_kernel():
     sol = integrate(ModelParams(growth_rate=1.3, diffusivity=0.02), disc, rho0, 30.0,
                     static=static, snapshot_times=[0.0, 0.7, 5.0, 12.5, 30.0],
                     probe=ProbeParams(1, 1.25, 0.02))
-    assert digest(sol.rho) == "fa1b0061be6f5ad867e996f00a030cc525527861ecb64ec54dadad3dd7befb49"
-    assert digest(sol.snapshots) == (
-        "4738e40af0bdf09ff2ca3f00fb52761967d807f38d9f362880b1700e34fa378c")
+    # recorded on an AVX2 machine; on the AVX-512 machine of the refactor the digests were
+    # fa1b0061... (rho) and 4738e40a... (snapshots)
+    np.testing.assert_allclose(moments(sol.rho), [27.91231700693218, 41.967013473219815, 5.212727307226939],
+                               rtol=1e-12)
+    np.testing.assert_allclose(moments(sol.snapshots),
+                               [46.889358249215526, 65.09039280199131, 7.950591765580684], rtol=1e-12)
     assert (sol.n_steps, sol.n_rejected, sol.time_reached) == (601, 0, 30.0)
     assert sol.crossing_time == float.fromhex("0x1.9eb9524facfe7p+3")
     assert abs(sol.crossing_time - float.fromhex("0x1.9eb7c68f86bb2p+3")) < 0.05**2
@@ -60,6 +70,6 @@ def test_traversal_table_matches_the_old_one():
         t = traversal_table(ModelParams(), DiscretisationParams(2.0, 400, 0.04),
                             TunnelParams(t_max_time_units=80.0), [0.0, 0.35, 0.45], [0.1, 0.3])
     assert t["n_steps"].tolist() == [299, 310, 369, 492, 468, 680]
-    assert t["traversal_time_units"].tolist() == [float.fromhex(x) for x in new]
+    np.testing.assert_allclose(t["traversal_time_units"], [float.fromhex(x) for x in new], rtol=1e-13)
     np.testing.assert_allclose(t["traversal_time_units"], [float.fromhex(x) for x in old],
                                atol=0.04**2)

@@ -18,20 +18,13 @@ from workflow_helpers import copy_workflow, snakemake
 pytestmark = pytest.mark.workflow
 
 TARGET = "results/meanfield/traversal_scans.csv"
-SLOW = ("meanfield:\n  divergence_n_cells: 3000\n"
-        "  divergence_densities: [0.45, 0.46, 0.47, 0.48, 0.49, 0.495]\n")
-ARGS = (TARGET, "--cores", "1", "--configfile", "config/smoke.yaml", "slow.yaml")
-
-
-def workflow_copy(path):
-    workdir = copy_workflow(path)
-    (workdir / "slow.yaml").write_text(SLOW)
-    return workdir
+# the job is stopped (SIGSTOP) as soon as its log names it, so a few seconds of work suffice
+ARGS = (TARGET, "--cores", "1", "--configfile", "config/smoke.yaml")
 
 
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory) -> bytes:
-    workdir = workflow_copy(tmp_path_factory.mktemp("uninterrupted"))
+    workdir = copy_workflow(tmp_path_factory.mktemp("uninterrupted"))
     snakemake(workdir, *ARGS)
     return (workdir / TARGET).read_bytes()
 
@@ -63,7 +56,7 @@ def kill_snakemake(run, sig) -> None:
     (ctrl_c_snakemake, signal.SIGINT), (kill_snakemake, signal.SIGKILL),
 ], ids=["SIGTERM to the job", "SIGINT to the job", "Ctrl-C to snakemake", "kill -9 of snakemake"])
 def test_the_plain_command_resumes(tmp_path, background, reference, interrupt, sig):
-    workdir = workflow_copy(tmp_path)
+    workdir = copy_workflow(tmp_path)
     run = background(workdir, *ARGS)
     interrupt(run, sig)
     rc, out = run.finish()

@@ -1,5 +1,5 @@
 """The engine's readings of the push-and-jiggle protocol: point membership, push stops, back-off,
-kick rules; numba kernels against plain-Python twins; today's default bit for bit."""
+kick rules; numba kernels against plain-Python twins; today's default as before (decisions bit for bit)."""
 
 from __future__ import annotations
 
@@ -279,10 +279,12 @@ TODAY_OVERLAPS = [0.029548202105738528, 0.0772150161844482, 3.886256958567939, 0
 TODAY_CONTROL = [21.139035302206754, 41.6999999999988, 40.47116537783587, 37.497643838857755]
 
 
-def test_todays_default_is_bit_identical_to_the_engine_before_the_readings():
+def test_todays_default_equals_the_engine_before_the_readings():
     df = apart_trajectories(SMALL, PushParams(), 7, 0, 2, 3, 4)
     assert df["distance_units"].tolist() == TODAY_APART
-    assert df["overlap_units3"].tolist() == TODAY_OVERLAPS
+    # the overlaps' last bits depend on the CPU (numpy's vectorised maths differ by an ulp between
+    # AVX2 and AVX-512); every accept/reject decision is bit for bit the same
+    np.testing.assert_allclose(df["overlap_units3"], TODAY_OVERLAPS, rtol=1e-12)
     assert df[["accepted_kicks", "uphill_kicks", "uphill_accepted"]].drop_duplicates().to_numpy().tolist() \
         == [[11, 6, 5], [12, 5, 5]]
     c = control_trajectories(SMALL, PushParams(), 7, 0, 1, 2, 3, 20.0)
