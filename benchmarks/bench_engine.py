@@ -395,6 +395,9 @@ def setup_section(out, quick):
 
 
 def warm_up(a, b, t_overlap):
+    """Compile every kernel a timed section calls (the ellipsoid and the mesh routes), so no
+    section's CPU time holds numba's compilation."""
+    Body.from_mesh(trimesh.creation.icosphere(subdivisions=2, radius=3.0), 1.0)
     small = Body.from_ellipsoids(*a[:2], 1.0, rotations=a[2])
     f = StaticField.from_bodies([small])
     other = Body.from_ellipsoids(*b[:2], 1.0, rotations=b[2])
