@@ -26,7 +26,9 @@ from tangle.sem.blocks import block_count
 @dataclass(frozen=True)
 class StageCosts:
     """Measured one-core costs: seconds of the block plan (``plan_s``: preflight, drift gains,
-    look and thresholds; taken as fixed, since its sample blocks are), nanoseconds per voxel (of a
+    look and thresholds; taken as fixed, since its sample blocks are; only the drift gains read
+    every slice, 2.1 s of an 18.7 s plan at 512^3, measured, so about 2.5 min at 4000^3 are left
+    out), nanoseconds per voxel (of a
     block with its halo for ``cells``, of a block core for ``contacts``, of the stack for the
     merges), milliseconds per cell for the
     branch ``geometry``, peak bytes per voxel of a block with its halo, the peak of a geometry job,
