@@ -212,7 +212,7 @@ def tangle_configs(quick):
         return [(n, dt, 3, True, imp) for n in (200, 400, 800) for dt in (0.32, 0.16, 0.08)
                 for imp in (False, True) if n < 800 or dt < 0.32]
     configs = [(n, dt, 2, False, False) for n in (500, 1000, 2500) for dt in (0.04, 0.01)]
-    configs += [(n, dt, lv, True, imp) for n in (200, 300, 400, 600, 800, 1200)
+    configs += [(n, dt, lv, True, imp) for n in (100, 200, 300, 400, 600, 800, 1200)
                 for dt in (0.32, 0.16, 0.08, 0.04) for lv in (2, 3) for imp in (False, True)]
     return configs
 
@@ -279,23 +279,57 @@ def table_lines(rows, reference):
     return lines
 
 
-def cheapest(rows, reference, target, which):
-    best = {}
+def _case_costs(rows, reference, which):
+    """(tool, configuration, error, CPU s) of every row that ran: the max error over the cases and
+    the summed cost, or (``which`` = "single") the issue's case alone."""
     for tool, cfg, times, costs, _, _ in rows:
         if times is None:
             continue
         mx, _, single = errors(times, reference)
-        err, cost = (single, costs[ISSUE_CASE]) if which == "single" else (mx, sum(costs))
+        yield (tool, cfg, *((single, costs[ISSUE_CASE]) if which == "single" else (mx, sum(costs))))
+
+
+def cheapest(rows, reference, target, which):
+    """Per tool, the cheapest configuration run whose error is at most ``target``."""
+    best = {}
+    for tool, cfg, err, cost in _case_costs(rows, reference, which):
         if err <= target and (tool not in best or cost < best[tool][1]):
             best[tool] = (cfg, cost)
     return best
 
 
-def ratio_lines(rows, reference, which):
+def interpolated(rows, reference, target, which):
+    """Per tool, the least cost at exactly ``target`` error: along N within each configuration
+    family (a row's label without its 'N=<n>, '), log cost interpolated linearly in log error
+    between the two grids that bracket the target; a family's coarsest grid that already reaches
+    the target counts at its own cost (no extrapolation). Unlike :func:`cheapest`, the result does
+    not depend on how close a scanned grid happens to land to the target."""
+    curves = {}
+    for tool, cfg, err, cost in _case_costs(rows, reference, which):
+        head, _, rest = cfg.partition(", ")
+        curves.setdefault((tool, rest), []).append((int(head.removeprefix("N=")), err, cost))
+    best = {}
+    for (tool, rest), points in curves.items():
+        points.sort()
+        reached = [k for k, (_, err, _) in enumerate(points) if err <= target]
+        if not reached:
+            continue
+        k = reached[0]
+        n, err, cost = points[k]
+        n0, e0, c0 = points[k - 1] if k else (n, math.nan, cost)
+        if k and math.isfinite(e0) and err > 0:
+            f = math.log(target / e0) / math.log(err / e0)
+            n, cost = n0 * (n / n0) ** f, c0 * (cost / c0) ** f
+        if tool not in best or cost < best[tool][1]:
+            best[tool] = (f"{rest}, N = {n:.0f}", cost)
+    return best
+
+
+def ratio_lines(rows, reference, which, pick=cheapest):
     lines = ["| target | tangle CPU (s) | py-pde CPU (s) | py-pde / tangle | before (issue 16) |",
              "|---|---|---|---|---|"]
     for target in TARGETS:
-        best = cheapest(rows, reference, target, which)
+        best = pick(rows, reference, target, which)
         tg, pp = best.get("tangle"), best.get("py-pde")
         ratio = f"{pp[1] / tg[1]:.1f}x" if tg and pp else "-"
         old = OLD_RATIOS[target] if which == "single" else "-"
@@ -368,6 +402,22 @@ def main() -> int:
         "against today's py-pde compiled once, before this change.)",
         "",
         *ratio_lines(rows, reference, "single"),
+        "",
+        "## Cost at exactly each accuracy, interpolated along N",
+        "",
+        "The tables above depend on how close a scanned grid lands to each target (a tool whose "
+        "next grid just misses it pays for a much finer one). Here each configuration family's "
+        "cost is interpolated to the target along N (log cost linear in log error between the "
+        "two grids that bracket it; a family's coarsest grid that already reaches it at its own "
+        "cost), the same rule for both tools; the cheapest family per tool.",
+        "",
+        "Max error over the three cases:",
+        "",
+        *ratio_lines(rows, reference, "max", interpolated),
+        "",
+        "The issue's case sigma0 = 0.45 alone:",
+        "",
+        *ratio_lines(rows, reference, "single", interpolated),
         "",
         "## py-pde step-size scan (N = 200, sigma0 = 0.45; dt in units of h^2/D0)",
         "",
