@@ -21,6 +21,7 @@ SEM_QUALITY_MODEL = (
 # contacts, branch geometry), each followed by one merge; the results equal the one-job chain's
 SEM_GROUPS = range(config["sem"]["block_jobs"])
 SEM_FANS_OUT = len(SEM_GROUPS) > 1
+SEM_CELLS_TABLE = "results/sem/cells.csv"
 SEM_CELLS_INPUT = (
     {
         "stack": SEM_STACK,
@@ -117,9 +118,10 @@ rule sem_cells:
     input:
         **SEM_CELLS_INPUT,
     output:
+        # fanned out, sem_branches writes the per-cell table from the contact groups' sums
+        **({} if SEM_FANS_OUT else {"cells": SEM_CELLS_TABLE}),
         labels=directory("results/sem/labels.zarr"),
         tiff="results/sem/labels.tif",
-        cells="results/sem/cells.csv",
         slices="results/sem/cell_slices.png",
     log:
         log_path("sem_cells"),
@@ -141,6 +143,7 @@ rule sem_branches:
     input:
         **SEM_BRANCHES_INPUT,
     output:
+        **({"cells": SEM_CELLS_TABLE} if SEM_FANS_OUT else {}),
         cell_branches="results/sem/cell_branches.csv",
         bonds="results/sem/bonds.csv",
         branches="results/sem/branches.csv",

@@ -12,8 +12,9 @@ description: >
   cannot handle (2-D, a mask, constant, NaN voxels, no cells against a background, cells under six
   voxels across or far from the configured size) with a message before any output. Target
   `sem_cells` writes the cells alone: `results/sem/labels.zarr` and `results/sem/labels.tif` (cell labels to open in
-  napari or Fiji, with the voxel size), the per-cell table `results/sem/cells.csv` and
-  `results/sem/cell_slices.png` (orthogonal slices with the label outlines, to check the
+  napari or Fiji, with the voxel size), the per-cell table `results/sem/cells.csv` (with
+  `sem.block_jobs` > 1 it comes with `sem_branches` instead, made from the contact groups' moment
+  sums, so the merge job does not scan the label volume again) and `results/sem/cell_slices.png` (orthogonal slices with the label outlines, to check the
   segmentation by eye); target `sem_branches` adds bonds, branches, meshes, hull penetrations and
   coordination numbers (a stack with fewer than two branches of `sem.min_branch_cells` cells gets
   its bonds and branches and an empty coordination table whose provenance says why). The model

@@ -14,6 +14,9 @@ with job(snakemake, SemConfig) as ctx:
                            list(inp.get("geometry", [])))
     prov = ctx.provenance(stack=stack.source, voxel_um=stack.voxel_um.tolist(), note=tables.note,
                           appearance=tables.appearance)
-    for name in ("cell_branches", "bonds", "branches", "penetrations", "coordination"):
+    # with sem.block_jobs > 1 the per-cell table is this rule's (from the contact groups' sums)
+    names = ("cells",) * ("cells" in out.keys()) + ("cell_branches", "bonds", "branches", "penetrations",
+                                                   "coordination")
+    for name in names:
         io.write_csv(getattr(tables, name), getattr(out, name), prov)
     io.write_provenance(out.meshes, prov)

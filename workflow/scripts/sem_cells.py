@@ -1,5 +1,5 @@
 """The preflight of the input stack, then its cells: Zarr labels, a TIFF export, the per-cell table
-and a slice check."""
+(written by sem_branches when sem.block_jobs > 1) and a slice check."""
 
 from tangle import io
 from tangle.script import job
@@ -12,9 +12,10 @@ with job(snakemake, SemConfig) as ctx:
     found = segment_input(ctx.config, ctx.seed, stack, out.labels, snakemake.input.get("plan"),
                           list(snakemake.input.get("groups", [])))
     export_labels(found.labels, out.tiff, stack)
-    prov = ctx.provenance(stack=stack.source, voxel_um=stack.voxel_um.tolist(), cells=len(found.cells),
+    prov = ctx.provenance(stack=stack.source, voxel_um=stack.voxel_um.tolist(), cells=found.record.n_cells,
                           appearance=found.record.appearance.as_dict(), preflight=found.preflight.as_dict())
-    io.write_csv(found.cells, out.cells, prov)
+    if found.cells is not None:  # merged cell groups: sem_branches writes the table
+        io.write_csv(found.cells, out.cells, prov)
     for path in (out.labels, out.tiff):
         io.write_provenance(path, prov)
     io.save_figure(slices_figure(stack, found.labels, found.record.appearance.describe()), [out.slices], prov)

@@ -46,8 +46,8 @@ from tangle.sem.appearance import (
     resolve_appearance,
 )
 from tangle.sem.block_jobs import (
-    cells_from_groups,
     chain_from_groups,
+    labels_from_groups,
     read_geometry_groups,
     write_cell_group,
     write_contact_group,
@@ -175,7 +175,7 @@ __all__ = [
     "scan_shapes",
     "segment_blockwise",
     "plan_blocks",
-    "cells_from_groups",
+    "labels_from_groups",
     "chain_from_groups",
     "read_geometry_groups",
     "write_cell_group",

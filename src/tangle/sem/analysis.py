@@ -102,9 +102,14 @@ def blockwise_shapes(out, record: SegmentationRecord, voxel_um, core_voxels: int
                      source: str) -> pd.DataFrame:
     """The per-cell table of a blockwise segmentation into ``out`` (:func:`scan_shapes`); a
     ValueError naming ``source`` when it found no cell."""
+    require_cells(record, params, source)
+    return scan_shapes(out, voxel_um, record.n_cells, core_voxels)[0]
+
+
+def require_cells(record: SegmentationRecord, params: SegmentParams, source: str) -> None:
+    """A ValueError naming the stack ``source`` when its segmentation found no cell."""
     if record.n_cells == 0:
         raise ValueError(f"stack {source}: no cell of at least {params.min_cell_volume_um3} um^3 found")
-    return scan_shapes(out, voxel_um, record.n_cells, core_voxels)[0]
 
 
 def with_coordination(result: ChainResult, geoms: list[BranchGeometry],

@@ -35,7 +35,7 @@ import zarr
 
 from tangle import io
 from tangle.progress import track
-from tangle.sem.analysis import blockwise_shapes
+from tangle.sem.analysis import require_cells
 from tangle.sem.blocks import BlockPlan, OwnedCells, block_count, owned_cells, write_owned
 from tangle.sem.blockwise_chain import (
     ShapeSums,
@@ -156,14 +156,16 @@ def merge_cell_groups(out, plan: BlockPlan, paths) -> int:
     return n_cells
 
 
-def cells_from_groups(out, plan: BlockPlan, paths, params: SegmentParams,
-                      source: str) -> tuple[pd.DataFrame, SegmentationRecord]:
-    """:func:`~tangle.sem.analysis.find_cells` (blockwise) from cell groups: merged into ``out``
-    (:func:`merge_cell_groups`), then the per-cell table and the segmentation record."""
+def labels_from_groups(out, plan: BlockPlan, paths, params: SegmentParams, source: str) -> SegmentationRecord:
+    """The label volume ``out`` merged from cell groups (:func:`merge_cell_groups`) and its
+    segmentation record; a ValueError naming ``source`` when the groups hold no cell. The per-cell
+    table is not scanned here: the contact groups sum the same per-block moments
+    (:func:`write_contact_group`) and :func:`chain_from_groups` makes the table from them."""
     n = merge_cell_groups(out, plan, paths)
     sigma = look_smooth_um(params.smooth_um, plan.appearance, plan.voxel_um)
     record = SegmentationRecord(n, sigma, plan.low, plan.high, plan.gains, plan.appearance)
-    return blockwise_shapes(out, record, plan.voxel_um, plan.core_voxels, params, source), record
+    require_cells(record, params, source)
+    return record
 
 
 # ---- stage 2: shapes, contacts, bonds and branches ------------------------------------------------

@@ -84,9 +84,9 @@ from tangle.sem import (
 )
 from tangle.sem.analysis import MIN_COORDINATED_BRANCHES, with_coordination
 from tangle.sem.block_jobs import (
-    cells_from_groups,
     chain_from_groups,
     group_range,
+    labels_from_groups,
     load_chain,
     load_plan,
     read_geometry_groups,
@@ -397,10 +397,11 @@ def check_input(cfg: SemConfig, seed: int, stack: Stack) -> PreflightReport:
 
 @dataclass
 class InputCells:
-    """What step ``cells`` found: the per-cell table, the label array, the segmentation record
-    and the preflight report."""
+    """What step ``cells`` found: the per-cell table (None when cell groups were merged: the
+    fanned-out chain's step ``branches`` writes it from the contact groups' moment sums), the
+    label array, the segmentation record and the preflight report."""
 
-    cells: pd.DataFrame
+    cells: pd.DataFrame | None
     labels: zarr.Array
     record: SegmentationRecord
     preflight: PreflightReport
@@ -421,7 +422,7 @@ def segment_input(cfg: SemConfig, seed: int, stack: Stack, labels_path, plan_pat
     labels = create_zarr(labels_path, stack.shape, np.int32, stack.voxel_um)
     if group_paths:
         plan = load_plan(plan_path)
-        cells, record = cells_from_groups(labels, plan, group_paths, cfg.segment(), stack.source)
+        cells, record = None, labels_from_groups(labels, plan, group_paths, cfg.segment(), stack.source)
     else:
         cells, record = find_cells(stack, labels, cfg.segment(), seed, in_memory=memory,
                                    core_voxels=cfg.block_voxels)
@@ -500,8 +501,10 @@ def slices_figure(stack: Stack, labels: zarr.Array, appearance: str = ""):
 # ---- branches -------------------------------------------------------------------------------------
 @dataclass
 class BranchTables:
-    """The tables of step ``branches``."""
+    """The tables of step ``branches`` (``cells``: the per-cell shapes of the chain, written here
+    when cell groups were merged, see :class:`InputCells`)."""
 
+    cells: pd.DataFrame
     cell_branches: pd.DataFrame
     bonds: pd.DataFrame
     branches: pd.DataFrame
@@ -539,6 +542,7 @@ def branch_tables(cfg: SemConfig, stack: Stack, labels_path, model: BondModel | 
     log.info("%d cells (%s), %d bonds, %d branches of >= %d cells", len(res.shapes),
              record.appearance.describe(), len(res.bonds), len(found.geoms), cfg.min_branch_cells)
     return BranchTables(
+        cells=res.shapes,
         cell_branches=pd.DataFrame({"label": res.shapes["label"], "branch": res.branch}),
         bonds=res.bonds, branches=found.table, penetrations=penetration_table(found),
         coordination=coordination, note=note, appearance=record.appearance.as_dict())
