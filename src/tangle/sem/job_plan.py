@@ -50,14 +50,14 @@ class StageCosts:
 # idle two-core machine (a synthetic 512^3 stack of 0.25 um voxels, 7935 cells, blocks of 192^3),
 # from the Snakemake benchmark files of its four-job run on one core, job start-up included
 MEASURED = StageCosts(
-    plan_s=37.1,
-    cells_ns=421.3,
-    contacts_ns=383.7,
-    cells_merge_ns=224.1,
-    bonds_ns=48.4,
-    geometry_ms_per_cell=14.25,
-    block_bytes_per_voxel=61.4,
-    geometry_peak_mb=910.0,
+    plan_s=23.4,
+    cells_ns=318.2,
+    contacts_ns=311.1,
+    cells_merge_ns=116.5,
+    bonds_ns=64.9,
+    geometry_ms_per_cell=12.42,
+    block_bytes_per_voxel=58.7,
+    geometry_peak_mb=761.5,
     cells_per_um3=7935 / 128.0**3,
     source="benchmarks/results/sem_jobs.md",
 )
