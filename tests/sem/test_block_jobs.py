@@ -17,6 +17,7 @@ from tangle.sem.block_jobs import (
     chain_from_groups,
     geometry_share,
     group_range,
+    labels_from_groups,
     load_chain,
     load_plan,
     merge_cell_groups,
@@ -191,3 +192,19 @@ def test_a_stack_drawn_without_our_generator_splits_into_groups_bit_for_bit(mode
     for name in ("shapes", "pairs", "bonds"):
         pd.testing.assert_frame_equal(getattr(got.chain, name), getattr(want.chain, name))
     pd.testing.assert_frame_equal(got.table, want.table)
+
+
+def test_merged_groups_without_a_cell_stop_with_the_stack_named(stack, tmp_path):
+    """The fanned-out merge of a stack where the block plan finds no cell (here: the plan of a
+    stack with cells, applied to plain resin) stops with a message naming the stack."""
+    plan = plan_blocks(stack, PARAMS.segment, core_voxels=24)
+    resin_path = tmp_path / "resin.zarr"
+    resin = create_zarr(resin_path, stack.shape, np.uint8, stack.voxel_um, chunks=(16, 16, 16))
+    resin[...] = np.uint8(np.median(np.asarray(stack.data[...])))
+    empty = read_stack(resin_path)
+    cells = [tmp_path / f"cells_{g}.zarr" for g in range(2)]
+    for g, path in enumerate(cells):
+        assert write_cell_group(empty, plan, PARAMS.segment, g, 2, path) == 0
+    labels = create_zarr(tmp_path / "labels.zarr", stack.shape, np.int32, stack.voxel_um)
+    with pytest.raises(ValueError, match=r"stack resin\.zarr: no cell of at least"):
+        labels_from_groups(labels, plan, cells, PARAMS.segment, "resin.zarr")
