@@ -54,11 +54,12 @@ FIG4B_DENSITIES = (0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.47, 
 FIG4B_WIDTHS = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6)
 
 
-def tangle_settings(n_cells: int, dt: float, levels: int, extrapolate_h: bool, implicit_d: bool):
+def tangle_settings(n_cells: int, dt: float, levels: int, extrapolate_h: bool, implicit_d: bool,
+                    coarsen: bool = False):
     disc = DiscretisationParams(RADIUS, n_cells, dt, start_ramp_time_units=RAMP,
                                 implicit_diffusivity=implicit_d)
     tunnel = TunnelParams(t_max_time_units=T_MAX, extrapolate_dt=levels > 1,
-                          dt_levels=max(levels, 1), extrapolate_h=extrapolate_h)
+                          dt_levels=max(levels, 1), extrapolate_h=extrapolate_h, coarsen_per_case=coarsen)
     return disc, tunnel
 
 
@@ -231,18 +232,19 @@ def fig4b(quick):
     """Fig 4b grid on two threads: wall time of each setting and its convergence, the max relative
     difference of the traversal times against a finer reference setting (and equal statuses)."""
     numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
-    settings = {  # name: (n_cells, dt, dt levels, h-Richardson, implicit D)
-        "config before issue 16": (2500, 0.01, 2, False, False),
-        "config/config.yaml": (2000, 0.08, 3, True, True),
-        "coarsest within 0.1%": (1500, 0.08, 3, True, True),
+    settings = {  # name: (n_cells, dt, dt levels, h-Richardson, implicit D, grid per case)
+        "config before issue 16": (2500, 0.01, 2, False, False, False),
+        "config/config.yaml (each case on the coarsest grid resolving it)": (2000, 0.08, 3, True, True, True),
+        "every case on the config's N": (2000, 0.08, 3, True, True, False),
+        "coarsest common N within 0.1%": (1500, 0.08, 3, True, True, False),
         # quick: 1.5 h and 1.33 dt finer (faces still on both grids), full: 2 h, 2 dt finer
-        "reference": (3000, 0.06, 3, True, True) if quick else (4000, 0.04, 3, True, True),
+        "reference": (3000, 0.06, 3, True, True, False) if quick else (4000, 0.04, 3, True, True, False),
     }
     if quick:
         del settings["config before issue 16"]
     tables, walls = {}, {}
-    for name, (n, dt, levels, xh, imp) in settings.items():
-        disc, tunnel = tangle_settings(n, dt, levels, xh, imp)
+    for name, (n, dt, levels, xh, imp, coarsen) in settings.items():
+        disc, tunnel = tangle_settings(n, dt, levels, xh, imp, coarsen)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ResolutionWarning)
             traversal_table(MODEL, DiscretisationParams(RADIUS, 100, 0.1), tunnel, [0.1], [0.1])
@@ -253,8 +255,11 @@ def fig4b(quick):
     lines = ["| setting | N | dt | dt levels | h-Richardson | implicit D | wall (s, 2 threads) | "
              "statuses | same statuses as reference | max rel. difference | mean | worst (sigma0, w) "
              "| rejected steps |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for name, (n, dt, levels, xh, imp) in settings.items():
+    for name, (n, dt, levels, xh, imp, _) in settings.items():
         a = tables[name]
+        grids = sorted(a["n_cells"].unique())
+        n = f"{n}" if grids == [n] else f"{'/'.join(map(str, grids))} (cases per grid: " + \
+            "/".join(str(int((a["n_cells"] == g).sum())) for g in grids) + ")"
         done = (a["status"] == "traversed") & (ref["status"] == "traversed")
         rel = (np.abs(a["traversal_time_units"] - ref["traversal_time_units"])
                / ref["traversal_time_units"])[done]

@@ -131,6 +131,7 @@ meanfield:
   extrapolate_dt: true
   dt_levels: 3
   extrapolate_h: true
+  coarsen_per_case: true
   barrier_densities: [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.47, 0.49, 0.495, 0.499]
   barrier_widths: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
   centre_fraction: 0.99

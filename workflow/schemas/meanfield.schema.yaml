@@ -129,6 +129,10 @@ properties:
     type: boolean
     default: true
     description: also run on n_cells / 2 cells and remove the h^2 term, t = (4 t(h) - t(2 h)) / 3 (1.5x the cost) (true/false)
+  coarsen_per_case:
+    type: boolean
+    default: true
+    description: run each traversal case (sigma0, w) on the coarsest grid that resolves it, n_cells being the finest (at least min_cells_per_decay_length cells per decay length of the barrier and per front width sqrt(D0/K), two cells across the barrier, barrier faces on cell faces); false runs every case on n_cells (true/false)
   barrier_densities:
     type: array
     minItems: 1

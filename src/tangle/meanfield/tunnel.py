@@ -27,6 +27,11 @@ representable in double precision (below 1e-300, where the solver flushes densit
 than compute with subnormals) at t_max, so that no time can be resolved. All give time inf.
 A barrier is "resolved" when the grid has at least ``min_cells_per_decay_length`` cells per decay
 length inside it and at least two cells across it; otherwise a :class:`ResolutionWarning` is issued.
+
+Only as fine as a case needs: the decay length shrinks to 0 as sigma0 -> phi_max, so the densest
+barriers set the grid, while a barrier with sigma0 <= phi_s needs only the growth front's width
+sqrt(D0/K). With ``coarsen_per_case`` each case runs on the coarsest grid that resolves it
+(:func:`case_cells`), n_cells being the finest; its time is the one a run on that grid alone gives.
 """
 
 from __future__ import annotations
@@ -78,6 +83,9 @@ class TunnelParams:
         Also run on n_cells / 2 cells and remove the h^2 term, t = (4 t(h) - t(2 h)) / 3 (1.5
         times the cost). Needs an even n_cells; the barrier faces should fall on faces of both
         grids (a ResolutionWarning otherwise).
+    coarsen_per_case : bool
+        Run each (sigma0, w) case on the coarsest grid that resolves it (:func:`case_cells`)
+        instead of every case on n_cells, which is then the finest grid.
     """
 
     barrier_centre: float = 1.0
@@ -89,9 +97,10 @@ class TunnelParams:
     extrapolate_dt: bool = False
     dt_levels: int = 2
     extrapolate_h: bool = False
+    coarsen_per_case: bool = False
 
     def __post_init__(self):
-        for name in ("extrapolate_dt", "extrapolate_h"):
+        for name in ("extrapolate_dt", "extrapolate_h", "coarsen_per_case"):
             if not isinstance(getattr(self, name), bool):
                 raise TypeError(f"{name} must be a bool, got {getattr(self, name)!r}")
         if isinstance(self.dt_levels, bool) or self.dt_levels not in (1, 2, 3, 4):
@@ -193,12 +202,50 @@ def _richardson(times: np.ndarray, ratio_power: int, start_order: int) -> tuple[
     return column[0], correction
 
 
-def _aligned(disc: DiscretisationParams, tunnel: TunnelParams, widths) -> bool:
-    """Whether every barrier face and the seed's edge fall on faces of the n_cells/2 grid."""
-    h2 = 2 * disc.radius / disc.n_cells
+def _aligned(disc: DiscretisationParams, tunnel: TunnelParams, widths, coarsening: int = 2) -> bool:
+    """Whether every barrier face and the seed's edge fall on faces of the n_cells/coarsening grid."""
+    h2 = coarsening * disc.radius / disc.n_cells
     points = [tunnel.seed.radius] + [tunnel.barrier_centre + s * 0.5 * w for w in widths
                                      for s in (-1, 1)]
     return all(abs(p / h2 - round(p / h2)) < 1e-6 for p in points)
+
+
+def case_cells(model: ModelParams, disc: DiscretisationParams, tunnel: TunnelParams, density: float,
+               width: float) -> int:
+    """The cells of the grid one case runs on.
+
+    ``disc.n_cells`` unless ``tunnel.coarsen_per_case``; then the fewest cells N <= n_cells with at
+    least ``min_cells_per_decay_length`` cells per decay length of the barrier (:func:`resolution`)
+    and per width sqrt(D0/K) of the growth front, at least two cells across the barrier, and the
+    barrier's faces and the seed's edge on cell faces (of the N/2 grid too, N even, with
+    ``extrapolate_h``); n_cells when no coarser grid qualifies.
+
+    Parameters
+    ----------
+    model, disc, tunnel
+        As for :func:`traversal_times`; ``disc`` holds the finest grid.
+    density, width : float
+        sigma0 (volume fraction) and w (length_units) of the case.
+
+    Returns
+    -------
+    int
+        Cells on [0, disc.radius].
+    """
+    if not tunnel.coarsen_per_case:
+        return disc.n_cells
+    front = math.sqrt(model.diffusivity / model.growth_rate)
+    lam = min(resolution(model, disc, tunnel, density, width)[0], front)
+    need = max(tunnel.min_cells_per_decay_length * disc.radius / lam,
+               2 * disc.radius / width if width > 0 else 0.0)
+    step = 2 if tunnel.extrapolate_h else 1
+    for n in range(max(step * 2, step * math.floor(need / step)), disc.n_cells, step):
+        coarse = replace(disc, n_cells=n)
+        if (resolution(model, coarse, tunnel, density, width)[2]
+                and front / coarse.grid.h >= tunnel.min_cells_per_decay_length
+                and _aligned(coarse, tunnel, [width], step)):
+            return n
+    return disc.n_cells
 
 
 @dataclass(frozen=True)
@@ -266,6 +313,8 @@ class TraversalTimes:
         Whether the configured extrapolation was applied (every run crossed).
     n_steps, n_rejected : ndarray of int
         Accepted and rejected steps, summed over all runs of the case.
+    n_cells : ndarray of int
+        Cells of the (finer) grid the case ran on (:func:`case_cells`).
     """
 
     densities: np.ndarray
@@ -276,6 +325,7 @@ class TraversalTimes:
     extrapolated: np.ndarray
     n_steps: np.ndarray
     n_rejected: np.ndarray
+    n_cells: np.ndarray
 
 
 def _status(fine: np.ndarray, static: np.ndarray, phi_max: float) -> str:
@@ -338,6 +388,23 @@ def traversal_times(
     if tunnel.extrapolate_h and disc.n_cells % 2:
         raise ValueError(f"extrapolate_h needs an even n_cells, got {disc.n_cells}")
     _warn_unresolved(model, disc, tunnel, cases)
+    cells = np.array([case_cells(model, disc, tunnel, s, w) for s, w in cases])
+    parts = {int(n): _times_on_grid(model, replace(disc, n_cells=int(n)), tunnel,
+                                    [cases[c] for c in np.flatnonzero(cells == n)])
+             for n in np.unique(cells)[::-1]}  # finest grid first: the longest runs
+    where = {n: np.flatnonzero(cells == n) for n in parts}
+    fields = {}
+    for name in TraversalTimes.__dataclass_fields__:
+        first = getattr(parts[int(cells[0])], name)
+        values = np.empty(len(cases), dtype=object if name == "status" else np.asarray(first).dtype)
+        for n, part in parts.items():
+            values[where[n]] = getattr(part, name)
+        fields[name] = values.tolist() if name == "status" else values
+    return TraversalTimes(**fields)
+
+
+def _times_on_grid(model, disc, tunnel, cases) -> TraversalTimes:
+    """Traversal times of the ``cases`` (checked) on ``disc``'s grid (and its half grid)."""
     discs = [disc]
     if tunnel.extrapolate_h:
         discs.append(replace(disc, n_cells=disc.n_cells // 2))
@@ -358,7 +425,7 @@ def traversal_times(
     steps = sum(r[:, :, kr.OUT_STEPS].sum(axis=0) for r in runs).astype(int)
     rejected = sum(r[:, :, kr.OUT_REJECTED].sum(axis=0) for r in runs).astype(int)
     return TraversalTimes(built[0].densities, built[0].widths, time_units, error, status,
-                          extrapolated, steps, rejected)
+                          extrapolated, steps, rejected, np.full(n, disc.n_cells))
 
 
 def _warn_unresolved(model, disc, tunnel, cases) -> None:
@@ -389,14 +456,16 @@ def traversal_table(
     -------
     DataFrame
         Columns: barrier_density, barrier_width, traversal_time_units (inf when not traversed),
-        normalised_time (t / t_max), status, decay_length, cells_per_decay_length, resolved,
+        normalised_time (t / t_max), status, decay_length, n_cells (of the case's grid,
+        :func:`case_cells`), cells_per_decay_length, resolved,
         extrapolated (the configured extrapolation applied), error_estimate_time_units, n_steps,
         n_rejected (of all runs).
     """
     times = traversal_times(model, disc, tunnel, densities, widths)
     rows = []
     for c, (s, w) in enumerate(zip(times.densities, times.widths, strict=True)):
-        lam, cells, resolved = resolution(model, disc, tunnel, float(s), float(w))
+        case_disc = replace(disc, n_cells=int(times.n_cells[c]))
+        lam, cells, resolved = resolution(model, case_disc, tunnel, float(s), float(w))
         t = float(times.time_units[c])
         rows.append({
             "barrier_density": float(s),
@@ -405,6 +474,7 @@ def traversal_table(
             "normalised_time": t / tunnel.t_max_time_units,
             "status": times.status[c],
             "decay_length": lam,
+            "n_cells": int(times.n_cells[c]),
             "cells_per_decay_length": cells,
             "resolved": resolved,
             "extrapolated": bool(times.extrapolated[c]),

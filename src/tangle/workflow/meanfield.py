@@ -21,7 +21,13 @@ from tangle.meanfield.growth import SeedParams, grow
 from tangle.meanfield.model import ModelParams
 from tangle.meanfield.push import closest_approach, push_through_threshold
 from tangle.meanfield.solver import DiscretisationParams
-from tangle.meanfield.tunnel import TunnelParams, grow_through, traversal_table, traversal_times
+from tangle.meanfield.tunnel import (
+    TunnelParams,
+    case_cells,
+    grow_through,
+    traversal_table,
+    traversal_times,
+)
 from tangle.paper import Reproduced, judge, not_reproduced
 from tangle.progress import track
 
@@ -32,7 +38,7 @@ _MODEL = ("growth_rate", "diffusivity", "phi_s", "phi_max")
 _DISC = ("radius", "n_cells", "dt_time_units", "start_ramp_time_units", "implicit_diffusivity")
 _TUNNEL = ("barrier_centre", "seed_radius", "seed_density", "probe_offset", "threshold_fraction",
            "t_max_time_units", "min_cells_per_decay_length", "extrapolate_dt", "dt_levels",
-           "extrapolate_h")
+           "extrapolate_h", "coarsen_per_case")
 _GROWN = ("push_radius", "push_n_cells", "growth_dt_time_units", "seed_radius", "seed_density",
           "centre_fraction", "fig4a_snapshots", *_MODEL)
 
@@ -81,6 +87,7 @@ class MeanfieldConfig(AreaConfig):
     extrapolate_dt: bool = True
     dt_levels: int = 3
     extrapolate_h: bool = True
+    coarsen_per_case: bool = True
     barrier_densities: tuple[float, ...] = (
         0.0,
         0.05,
@@ -186,6 +193,7 @@ class MeanfieldConfig(AreaConfig):
             self.extrapolate_dt,
             self.dt_levels,
             self.extrapolate_h,
+            self.coarsen_per_case,
         )
 
 
@@ -319,10 +327,14 @@ def accuracy_rows(cfg: MeanfieldConfig) -> list[dict]:
     default grid, both with the default scheme (graded start, end-of-step D, Richardson
     extrapolation in dt over ``dt_levels`` runs and in h as configured); and, for contrast, dt with
     every extrapolation off (first order). The reference is the default scheme on
-    ``accuracy_reference_n_cells`` cells at half the smallest step. The defaults are marked.
+    ``accuracy_reference_n_cells`` cells at half the smallest step. The defaults are marked; with
+    ``coarsen_per_case`` the default grid is the one the barrier's case runs on
+    (:func:`~tangle.meanfield.tunnel.case_cells`), and every solve here is on the grid it names.
     Rows for :func:`tangle.accuracy.accuracy_table`."""
-    model, disc, tunnel = cfg.model, cfg.disc, cfg.tunnel
+    model, tunnel = cfg.model, replace(cfg.tunnel, coarsen_per_case=False)
     s, w = cfg.accuracy_density, cfg.accuracy_width
+    n_default = case_cells(model, cfg.disc, cfg.tunnel, s, w)
+    disc = replace(cfg.disc, n_cells=n_default)
     dts = sorted({*cfg.accuracy_dt_time_units, cfg.dt_time_units}, reverse=True)
     _solve_time(model, replace(disc, n_cells=40), tunnel, 0.0, 0.0)  # compile before timing
     ref_disc = replace(disc, n_cells=cfg.accuracy_reference_n_cells, dt_time_units=dts[-1] / 2)
@@ -340,11 +352,11 @@ def accuracy_rows(cfg: MeanfieldConfig) -> list[dict]:
                 "is_default": default, "note": note}
 
     solves = [(f"grid cells N (default scheme, dt = {cfg.dt_time_units:g})", n,
-               replace(disc, n_cells=n), tunnel, n == cfg.n_cells)
-              for n in sorted({*cfg.accuracy_n_cells, cfg.n_cells})]
-    solves += [(f"time step dt (default scheme, N = {cfg.n_cells})", dt,
+               replace(disc, n_cells=n), tunnel, n == n_default)
+              for n in sorted({*cfg.accuracy_n_cells, n_default})]
+    solves += [(f"time step dt (default scheme, N = {n_default})", dt,
                 replace(disc, dt_time_units=dt), tunnel, dt == cfg.dt_time_units) for dt in dts]
-    solves += [(f"time step dt, no extrapolation (N = {cfg.n_cells})", dt,
+    solves += [(f"time step dt, no extrapolation (N = {n_default})", dt,
                 replace(disc, dt_time_units=dt), plain, False) for dt in dts]
     return [row(*solve) for solve in track(solves, desc="accuracy solves")]
 
