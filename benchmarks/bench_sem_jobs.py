@@ -1,9 +1,10 @@
 """The blockwise SEM chain as group jobs through Snakemake: one job on one core against J group
 jobs per stage on C cores, on the same synthetic stack, in one benchmark run.
 
-Run as ``python benchmarks/bench_sem_jobs.py [--side-voxels 512] [--runs 1:1,4:2] [--output F]``:
-one copy of the workflow per run in a scratch folder; the first builds the synthetic stack and the
-bond model (untimed), the others copy them, then ``snakemake sem_branches`` is timed with
+Run as ``python benchmarks/bench_sem_jobs.py [--side-voxels 512] [--runs 1:1,4:2] [--output F]
+[--stack-from DIR] [--keep]``: one copy of the workflow per run in a scratch folder; the first builds
+the synthetic stack and the bond model (untimed; or copies them from ``DIR``, a kept run folder of
+the same size), the others copy them, then ``snakemake sem_branches`` is timed with
 ``sem.block_jobs: J`` on C cores for every ``J:C`` of ``--runs`` (every stack blockwise:
 ``max_in_memory_voxels: 0``). Writes ``benchmarks/results/sem_jobs.md`` (or ``F``): wall times and
 their ratios to the first run, every job's seconds and peak memory (Snakemake's benchmark files),
@@ -99,8 +100,9 @@ def measured_costs(jobs: pd.DataFrame, side_voxels: int, voxel_um: float, cells:
     run (job start-up included, as a cluster pays it), divided by the counts that model multiplies
     them with (its stages at unit costs)."""
     density = cells / (side_voxels * voxel_um) ** 3
-    unit = StageCosts(1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, density, "unit costs")
-    _, cells_stage, merge, contacts, bonds, _ = plan_stages((side_voxels,) * 3, voxel_um, CORE, 1, costs=unit)
+    unit = StageCosts(1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, density, "unit costs")
+    _, cells_stage, merge, contacts, bonds, _, tables = plan_stages((side_voxels,) * 3, voxel_um, CORE, 1,
+                                                                    costs=unit)
 
     def rule(name, column="seconds", how="sum"):
         rows = jobs.loc[jobs.job.str.fullmatch(name), column]
@@ -112,6 +114,7 @@ def measured_costs(jobs: pd.DataFrame, side_voxels: int, voxel_um: float, cells:
         contacts_ns=rule(r"sem_contacts_group_\d+") / contacts.seconds_per_job,
         cells_merge_ns=rule("sem_cells") / merge.seconds_per_job,
         bonds_ns=rule("sem_bonds") / bonds.seconds_per_job,
+        tables_ns=rule("sem_branches") / tables.seconds_per_job,
         geometry_ms_per_cell=rule(r"sem_geometry_group_\d+") / cells * 1e3,
         block_bytes_per_voxel=rule(r"sem_cells_group_\d+", "peak_mb", "max") / cells_stage.mem_mb,
         geometry_peak_mb=rule(r"sem_geometry_group_\d+", "peak_mb", "max"),
@@ -133,6 +136,11 @@ def main():
     ap.add_argument("--runs", default="1:1,4:2",
                     help="block_jobs:cores of each timed run; the first is the reference of the ratios")
     ap.add_argument("--output", type=Path, default=RESULTS)
+    ap.add_argument("--stack-from", type=Path, default=None,
+                    help="a workflow folder whose results/ hold the stack and bond model of this side "
+                         "and voxel size (a previous run's, kept with --keep): copied, not built")
+    ap.add_argument("--keep", action="store_true", help="keep the scratch folder (its run0 can be a "
+                    "later run's --stack-from)")
     args = ap.parse_args()
     plan = [tuple(int(x) for x in run.split(":")) for run in args.runs.split(",")]
     scratch = Path(tempfile.mkdtemp(prefix="bench_sem_jobs_"))
@@ -140,8 +148,8 @@ def main():
     for k, (jobs, cores) in enumerate(plan):
         name = f"{jobs} job{'s' * (jobs > 1)}, {cores} core{'s' * (cores > 1)}"
         work = workflow_copy(scratch / f"run{k}", args.side_voxels, args.voxel_um, jobs)
-        if k:
-            share_stack(scratch / "run0", work)
+        if k or args.stack_from:
+            share_stack(args.stack_from or scratch / "run0", work)
         snakemake(work, "sem_calibrate", 2)  # the stack and the bond model (first run), untimed
         settle()
         before, start = load(), time.time()
@@ -198,7 +206,10 @@ def main():
                   r["jobs"].to_markdown(index=False, floatfmt=".1f"), ""]
     args.output.write_text("\n".join(lines))
     print("\n".join(lines))
-    shutil.rmtree(scratch)
+    if args.keep:
+        print(f"kept {scratch}")
+    else:
+        shutil.rmtree(scratch)
 
 
 if __name__ == "__main__":

@@ -29,7 +29,7 @@ from tangle.sem.block_jobs import (
     write_contact_group,
     write_geometry_group,
 )
-from tangle.sem.blocks import plan_blocks
+from tangle.sem.blocks import OwnedCells, plan_blocks, write_owned
 from tangle.sem.branches import BranchGeometryParams, kept_branches
 from tangle.sem.chain import ChainParams, SegmentationRecord, calibrate
 from tangle.sem.segment import SegmentParams
@@ -94,8 +94,7 @@ def _in_groups(stack, model, core, groups, folder):
     for g, path in enumerate(cells):
         write_cell_group(stack, plan, PARAMS.segment, g, groups, path)
     labels = create_zarr(folder / "labels.zarr", stack.shape, np.int32, stack.voxel_um, chunks=(16, 16, 16))
-    n = merge_cell_groups(labels, plan, cells)
-    record = SegmentationRecord(n, PARAMS.segment.smooth_um, plan.low, plan.high, plan.gains, plan.appearance)
+    record = labels_from_groups(labels, plan, cells, PARAMS.segment, "the test stack")
     contacts = [folder / f"contacts_{g}.npz" for g in range(groups)]
     for g, path in enumerate(contacts):
         write_contact_group(labels, stack.data, record, stack.voxel_um, PARAMS.reach_um, core, g, groups,
@@ -130,6 +129,23 @@ def test_any_number_of_groups_gives_the_one_process_results_bit_for_bit(stack, m
             np.testing.assert_array_equal(g.mesh.vertices, w.mesh.vertices)
 
 
+def test_merged_labels_do_not_depend_on_the_threads(stack, model, tmp_path):
+    """Tiles merged on one thread, on three, and on tiles that cut every block: the labels of
+    writing the blocks one after another (write_owned)."""
+    _, _, _, (plan, cells, _) = _in_groups(stack, model, 16, 3, tmp_path)
+    sequential = np.zeros(plan.shape, dtype=np.int32)
+    n = 0
+    for path in cells:
+        root = zarr.open_group(str(path), mode="r")
+        for block in root.attrs["blocks"]:
+            arr = root[f"b{block}"]
+            n += write_owned(sequential, OwnedCells(tuple(arr.attrs["start"]), np.asarray(arr[...])), n)
+    for threads, chunks in ((1, (16, 16, 16)), (3, (16, 16, 16)), (2, (5, 7, 3))):
+        out = zarr.create_array(store={}, shape=plan.shape, chunks=chunks, dtype=np.int32, fill_value=0)
+        assert merge_cell_groups(out, plan, cells, threads=threads) == n
+        np.testing.assert_array_equal(out[...], sequential)
+
+
 def test_merges_refuse_missing_repeated_or_half_written_groups(stack, model, tmp_path):
     _, _, found, (plan, cells, contacts) = _in_groups(stack, model, 24, 3, tmp_path)
     out = np.zeros(plan.shape, dtype=np.int32)
@@ -159,16 +175,35 @@ def test_the_job_plan_adds_its_stages_and_divides_the_fanned_out_ones_by_the_cor
     one = plan_stages(shape, 0.25, 192, 1)
     many = plan_stages(shape, 0.25, 192, 27)
     # 27 blocks of 192^3 (+ a 56-voxel halo, clipped to the stack): one job per block
-    assert [s.jobs for s in many] == [1, 27, 1, 27, 1, 27]
+    assert [s.jobs for s in many] == [1, 27, 1, 27, 1, 27, 1]
     assert one[1].seconds_per_job == pytest.approx(27 * 304**3 * MEASURED.cells_ns * 1e-9)
     assert many[1].seconds_per_job == pytest.approx(one[1].seconds_per_job / 27)
     serial = projected_wall_seconds(one, 1)
     assert serial == pytest.approx(sum(s.seconds_per_job for s in one))
-    merges = sum(one[k].seconds_per_job for k in (0, 2, 4))  # the plan and the two merges
+    merges = sum(one[k].seconds_per_job for k in (0, 2, 4, 6))  # the plan and the three merges
     assert projected_wall_seconds(many, 27) == pytest.approx(merges + (serial - merges) / 27)
     assert projected_wall_seconds(many, 10) == pytest.approx(merges + 3 * (serial - merges) / 27)
     with pytest.raises(ValueError, match="block_jobs=0"):
         plan_stages(shape, 0.25, 192, 0)
+
+
+def test_group_job_resources_come_from_exactly_one_stage_of_the_plan(stack, tmp_path):
+    from types import SimpleNamespace
+
+    from tangle.sem.job_plan import plan_stages
+    from tangle.workflow.sem import group_job_resource
+
+    save_plan(plan_blocks(stack, PARAMS.segment, core_voxels=16), tmp_path / "plan.json")
+    plan = load_plan(tmp_path / "plan.json")
+    stages = plan_stages(plan.shape, min(plan.voxel_um), 16, 3)
+    geometry = next(s for s in stages if s.stage == "branch geometry: branch groups")
+    assert len({s.mem_mb for s in stages}) > 1  # so that the wrong stage would show
+    estimate = group_job_resource("branch geometry", "mem_mb", 3)
+    assert estimate(None, SimpleNamespace(plan=tmp_path / "plan.json")) == int(2 * geometry.mem_mb + 1000)
+    with pytest.raises(ValueError, match="exactly one"):
+        group_job_resource("cells: block", "mem_mb", 3)  # the plan and the groups
+    with pytest.raises(ValueError, match="exactly one"):
+        group_job_resource("no such stage", "mem_mb", 3)
 
 
 def test_a_stack_drawn_without_our_generator_splits_into_groups_bit_for_bit(model, tmp_path):

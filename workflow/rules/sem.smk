@@ -202,8 +202,8 @@ if SEM_FANS_OUT:
             group=r"\d+",
         threads: 1
         resources:
-            mem_mb=group_job_resource("cells: block", "mem_mb", SEM_GROUPS.stop),
-            runtime=group_job_resource("cells: block", "runtime", SEM_GROUPS.stop),
+            mem_mb=group_job_resource("cells: block groups", "mem_mb", SEM_GROUPS.stop),
+            runtime=group_job_resource("cells: block groups", "runtime", SEM_GROUPS.stop),
         params:
             **step_params("sem", "cells_group"),
         message:
@@ -248,7 +248,8 @@ if SEM_FANS_OUT:
             log_path("sem_bonds"),
         benchmark:
             benchmark_path("sem_bonds")
-        threads: 1
+        # the bud-scar rings are sampled block by block on the job's threads
+        threads: 2
         resources:
             mem_mb=group_job_resource("bud-scar", "mem_mb", SEM_GROUPS.stop),
             runtime=group_job_resource("bud-scar", "runtime", SEM_GROUPS.stop),

@@ -13,7 +13,7 @@ with job(snakemake, SemConfig) as ctx:
                           list(snakemake.input.get("groups", [])))
     export_labels(found.labels, out.tiff, stack)
     prov = ctx.provenance(stack=stack.source, voxel_um=stack.voxel_um.tolist(), cells=found.record.n_cells,
-                          appearance=found.record.appearance.as_dict(), preflight=found.preflight.as_dict())
+                          appearance=found.record.appearance.as_dict(), preflight=found.preflight)
     if found.cells is not None:  # merged cell groups: sem_branches writes the table
         io.write_csv(found.cells, out.cells, prov)
     for path in (out.labels, out.tiff):

@@ -34,7 +34,7 @@ import numpy as np
 from numba import njit, prange
 
 from tangle.geometry.kernels_field import BRICK, FieldArrays, field_value, xf
-from tangle.geometry.threads import run_chunks
+from tangle.threads import run_chunks
 
 NONE = -1
 

@@ -32,7 +32,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from tangle.geometry.threads import run_chunks
+from tangle.threads import run_chunks
 
 BRICK = 4
 UNIFORM_ZERO = -1

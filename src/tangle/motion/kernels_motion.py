@@ -5,7 +5,7 @@ collision test reads a :class:`tangle.geometry.kernels_collision.CollisionArrays
 ``None``: no test, every move accepted) and the overlap volume an
 :class:`tangle.geometry.kernels_field.OverlapArrays` bundle, both built by
 ``tangle.geometry.queries``. Replicates and drag directions run on all threads
-(:func:`tangle.geometry.threads.run_chunks`); each is independent, so results do not depend on
+(:func:`tangle.threads.run_chunks`); each is independent, so results do not depend on
 the thread count.
 """
 
@@ -17,7 +17,7 @@ from numba import njit
 from tangle.geometry.kernels_collision import collides
 from tangle.geometry.kernels_field import estimate
 from tangle.geometry.kernels_pose import quat_from_axis_angle, quat_to_matrix, rotate_about
-from tangle.geometry.threads import run_chunks
+from tangle.threads import run_chunks
 
 
 @njit(cache=True, inline="always")

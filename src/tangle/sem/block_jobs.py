@@ -26,6 +26,7 @@ groups that misses or repeats a block, or a group left incomplete.
 from __future__ import annotations
 
 import json
+import math
 import pickle
 from pathlib import Path
 
@@ -36,7 +37,7 @@ import zarr
 from tangle import io
 from tangle.progress import track
 from tangle.sem.analysis import require_cells
-from tangle.sem.blocks import BlockPlan, OwnedCells, block_count, owned_cells, write_owned
+from tangle.sem.blocks import BlockPlan, block_count, owned_cells
 from tangle.sem.blockwise_chain import (
     ShapeSums,
     block_contact_sums,
@@ -49,12 +50,14 @@ from tangle.sem.branches import (
     BranchGeometry,
     BranchGeometryParams,
     branch_geometries_from_crops,
+    cache_mesh_properties,
     kept_branches,
 )
 from tangle.sem.chain import ChainResult, SegmentationRecord
 from tangle.sem.contacts import SUM_COLUMNS
 from tangle.sem.segment import SegmentParams, look_smooth_um
 from tangle.sem.stack_io import Stack
+from tangle.threads import map_in_threads
 
 
 def group_range(n_items: int, group: int, n_groups: int) -> range:
@@ -113,7 +116,7 @@ def write_cell_group(stack: Stack, plan: BlockPlan, params: SegmentParams, group
     for block in track(list(blocks), desc=f"segmentation blocks of group {group}"):
         owned = owned_cells(stack, plan, block, params)
         arr = root.create_array(f"b{block}", data=owned.labels)
-        arr.attrs["start"] = list(owned.start)
+        arr.attrs.update({"start": list(owned.start), "cells": owned.count})
         found += owned.count
     root.attrs.update({"blocks": list(blocks), "group": group, "n_groups": n_groups, "complete": True})
     return found
@@ -141,19 +144,50 @@ def _open_cell_group(path):
     return root, list(root.attrs["blocks"])
 
 
-def merge_cell_groups(out, plan: BlockPlan, paths) -> int:
+def merge_cell_groups(out, plan: BlockPlan, paths, threads: int | None = None) -> int:
     """Write the cells of the groups ``paths`` (:func:`write_cell_group`, in group order) into the
     label volume ``out`` (zeros on entry), numbered in block order as
-    :func:`~tangle.sem.blocks.segment_blockwise` numbers them; returns the cell count."""
+    :func:`~tangle.sem.blocks.segment_blockwise` numbers them; returns the cell count.
+
+    The same labels as writing the blocks one after another with
+    :func:`~tangle.sem.blocks.write_owned` (a voxel keeps the first block's cell that claims it),
+    built tile by tile instead: each tile of ``out``'s chunks (two chunks a side) is put together
+    in memory from the blocks that reach into it and written once, without reading ``out`` back;
+    tiles on ``threads`` threads (:func:`tangle.threads.map_in_threads`).
+    """
     if tuple(out.shape) != plan.shape:
         raise ValueError(f"out has shape {tuple(out.shape)}, the block plan {plan.shape}")
     roots = _read_groups(paths, len(plan.cores), "blocks", _open_cell_group)
-    n_cells = 0
-    for root in roots:
-        for block in track(list(root.attrs["blocks"]), desc="merging segmentation blocks"):
-            arr = root[f"b{block}"]
-            n_cells += write_owned(out, OwnedCells(tuple(arr.attrs["start"]), np.asarray(arr[...])), n_cells)
-    return n_cells
+    owned = [root[f"b{block}"] for root in roots for block in root.attrs["blocks"]]
+    owned = [a for a in owned if a.size]
+    starts = np.array([a.attrs["start"] for a in owned], dtype=np.int64).reshape(-1, 3)
+    stops = starts + np.array([a.shape for a in owned], dtype=np.int64).reshape(-1, 3)
+    if any("cells" not in a.attrs for a in owned):
+        raise ValueError(f"the cell groups {[str(p) for p in paths]} were written by an older tangle "
+                         "(no cell counts): rerun them")
+    counts = np.array([a.attrs["cells"] for a in owned], dtype=np.int64)
+    first = np.cumsum(counts) - counts
+    side = [2 * c for c in getattr(out, "chunks", out.shape)]
+    grid = [math.ceil(n / d) for n, d in zip(plan.shape, side, strict=True)]
+    tiles = [tuple(slice(i * d, min((i + 1) * d, n)) for i, d, n in zip(corner, side, plan.shape, strict=True))
+             for corner in np.ndindex(*grid)]
+
+    def merge_tile(tile):
+        lo = np.array([t.start for t in tile])
+        hi = np.array([t.stop for t in tile])
+        buf = np.zeros(tuple(hi - lo), dtype=np.int32)
+        for k in np.flatnonzero(np.all((starts < hi) & (stops > lo), axis=1)):
+            a, b = np.maximum(starts[k], lo), np.minimum(stops[k], hi)
+            part = np.asarray(owned[k][tuple(slice(x - s, y - s) for x, y, s in zip(a, b, starts[k]))])
+            here = buf[tuple(slice(x - t, y - t) for x, y, t in zip(a, b, lo))]
+            claim = (part > 0) & (here == 0)
+            here[claim] = part[claim] + np.int32(first[k])
+        out[tile] = buf
+
+    for _ in track(map_in_threads(merge_tile, tiles, threads), total=len(tiles),
+                   desc="merging segmentation tiles"):
+        pass
+    return int(counts.sum())
 
 
 def labels_from_groups(out, plan: BlockPlan, paths, params: SegmentParams, source: str) -> SegmentationRecord:
@@ -240,6 +274,7 @@ def write_geometry_group(labels, chain: ChainResult, box: np.ndarray, voxel_um,
     their geometries to ``path`` (atomically); returns how many."""
     share = geometry_share(chain.branch, params, group, n_groups)
     geoms = branch_geometries_from_crops(labels, chain.branch, box, voxel_um, params, only=share)
+    cache_mesh_properties(geoms)
     with io.atomic_path(path) as tmp:
         with open(tmp, "wb") as fh:
             pickle.dump({"share": share.tolist(), "geoms": geoms}, fh)

@@ -44,6 +44,7 @@ from tangle.sem.contacts import (
     with_truncation,
 )
 from tangle.sem.segment import check_voxel, oriented_smooth
+from tangle.threads import map_in_threads
 
 
 def _check_scan(labels, image, voxel_um, core_voxels: int):
@@ -238,11 +239,13 @@ def scan_ring_brightness(
     wall_level: float,
     core_voxels: int = 192,
     appearance: Appearance | None = None,
+    threads: int | None = None,
 ) -> np.ndarray:
     """:func:`~tangle.sem.contacts.ring_brightness` of every contact, block by block: each
     contact is sampled in the block whose core holds its centroid, with the ring radius plus a
     voxel of halo, and the image smoothed over the smoothing radius on top and oriented by
-    ``appearance``."""
+    ``appearance``; blocks on ``threads`` threads (:func:`tangle.threads.map_in_threads`; the
+    values do not depend on them)."""
     voxel = check_voxel(voxel_um)
     shape = tuple(int(s) for s in image.shape)
     out = np.zeros(len(contact_table))
@@ -252,17 +255,21 @@ def scan_ring_brightness(
     home = np.clip(np.rint(centre / voxel).astype(np.int64), 0, np.asarray(shape) - 1)
     reach = tuple(int(np.ceil(max(RING_RADII_UM) / v)) + 2 for v in voxel)
     blur = tuple(int(np.ceil(4.0 * smooth_um / v)) + 1 if smooth_um > 0 else 0 for v in voxel)
-    for core in track(list(core_blocks(shape, (core_voxels,) * 3)), desc="bud-scar ring blocks"):
+
+    def sample(core):
         inside = np.all([(home[:, k] >= c.start) & (home[:, k] < c.stop) for k, c in enumerate(core)], axis=0)
         if not inside.any():
-            continue
-        region = with_halo(core, reach, shape)
-        wide = with_halo(region, blur, shape)
+            return inside, np.zeros(0)
+        wide = with_halo(with_halo(core, reach, shape), blur, shape)
         smooth = oriented_smooth(image[wide], voxel, smooth_um, gains[wide[0]], appearance)
-        points = ring_points(contact_table[inside], shapes)
-        samples = sample_smooth(smooth, points, voxel, [w.start for w in wide])
-        out[inside] = ring_brightness(samples, wall_level)
-        del smooth
+        samples = sample_smooth(smooth, ring_points(contact_table[inside], shapes), voxel,
+                                [w.start for w in wide])
+        return inside, ring_brightness(samples, wall_level)
+
+    cores = list(core_blocks(shape, (core_voxels,) * 3))
+    for inside, brightness in track(map_in_threads(sample, cores, threads), total=len(cores),
+                                    desc="bud-scar ring blocks"):
+        out[inside] = brightness
     return out
 
 

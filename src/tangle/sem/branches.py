@@ -285,9 +285,17 @@ def mesh_name(branch: int) -> str:
     return f"branch_{int(branch):04d}.ply"
 
 
+def cache_mesh_properties(geoms: list[BranchGeometry]) -> None:
+    """Compute the surface properties :func:`branch_table` and :func:`write_meshes` read (volume,
+    area, watertightness, convex hull) into each mesh's trimesh cache, which travels with the
+    mesh when it is pickled: the group jobs of the fanned-out chain pay for them, not the merge."""
+    for g in geoms:
+        _ = (g.mesh.volume, g.mesh.area, g.mesh.is_watertight, g.mesh.convex_hull)
+
+
 def write_meshes(geoms: list[BranchGeometry], folder: str | Path) -> list[Path]:
     """Write every branch's surface (:func:`mesh_name`; um, vertex order x y z) and its convex
-    hull (``hull_<id>.ply``) into ``folder``.
+    hull (``hull_<id>.ply``, trimesh's ``convex_hull`` of the surface) into ``folder``.
 
     Parameters
     ----------
@@ -304,10 +312,10 @@ def write_meshes(geoms: list[BranchGeometry], folder: str | Path) -> list[Path]:
     folder.mkdir(parents=True, exist_ok=True)
     paths = []
     for g in geoms:
-        xyz = np.asarray(g.mesh.vertices)[:, ::-1]
-        mesh = trimesh.Trimesh(xyz, np.asarray(g.mesh.faces)[:, ::-1], process=False)
         p = folder / mesh_name(g.branch)
-        mesh.export(p)
-        trimesh.convex.convex_hull(xyz).export(folder / f"hull_{g.branch:04d}.ply")
+        for mesh, path in ((g.mesh, p), (g.mesh.convex_hull, folder / f"hull_{g.branch:04d}.ply")):
+            # z y x -> x y z: reversing the vertex order keeps the faces outward
+            trimesh.Trimesh(np.asarray(mesh.vertices)[:, ::-1], np.asarray(mesh.faces)[:, ::-1],
+                            process=False).export(path)
         paths.append(p)
     return paths

@@ -8,7 +8,8 @@ thresholds and the look, whatever the stack's size); a stage's block jobs cost t
 voxels (a block with its halo for the cells, the core for shapes and contacts; every block counted
 whole) times the measured cost per voxel, its merge the stack's voxels times the merge cost per
 voxel; branch geometry costs the cells (the stack's volume times the cell density) times the
-measured cost per cell. Jobs of a stage run ``cores`` at a time, the stages and merges one after
+measured cost per cell; the last merge (tables, meshes, coordination) the stack's voxels times its
+cost per voxel (its work grows with the branches, so with the volume). Jobs of a stage run ``cores`` at a time, the stages and merges one after
 another; file-system contention between many jobs is not modelled.
 """
 
@@ -30,7 +31,7 @@ class StageCosts:
     every slice, 2.1 s of an 18.7 s plan at 512^3, measured, so about 2.5 min at 4000^3 are left
     out), nanoseconds per voxel (of a
     block with its halo for ``cells``, of a block core for ``contacts``, of the stack for the
-    merges), milliseconds per cell for the
+    merges: ``cells_merge``, ``bonds`` and ``tables``), milliseconds per cell for the
     branch ``geometry``, peak bytes per voxel of a block with its halo, the peak of a geometry job,
     the cell density (cells per um^3) of the measurement stack, and where the numbers come from."""
 
@@ -39,6 +40,7 @@ class StageCosts:
     contacts_ns: float
     cells_merge_ns: float
     bonds_ns: float
+    tables_ns: float
     geometry_ms_per_cell: float
     block_bytes_per_voxel: float
     geometry_peak_mb: float
@@ -55,6 +57,7 @@ MEASURED = StageCosts(
     contacts_ns=311.1,
     cells_merge_ns=116.5,
     bonds_ns=64.9,
+    tables_ns=57.4,
     geometry_ms_per_cell=12.42,
     block_bytes_per_voxel=58.7,
     geometry_peak_mb=761.5,
@@ -97,6 +100,8 @@ def plan_stages(shape, voxel_um: float, core_voxels: int, block_jobs: int, halo_
         StagePlan("bud-scar rings, bonds, branches", 1, voxels * costs.bonds_ns * 1e-9, block_mb),
         StagePlan("branch geometry: branch groups", block_jobs,
                   cells / block_jobs * costs.geometry_ms_per_cell * 1e-3, costs.geometry_peak_mb),
+        StagePlan("tables, meshes, coordination", 1, voxels * costs.tables_ns * 1e-9,
+                  costs.geometry_peak_mb),
     ]
 
 

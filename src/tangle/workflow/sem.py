@@ -399,12 +399,13 @@ def check_input(cfg: SemConfig, seed: int, stack: Stack) -> PreflightReport:
 class InputCells:
     """What step ``cells`` found: the per-cell table (None when cell groups were merged: the
     fanned-out chain's step ``branches`` writes it from the contact groups' moment sums), the
-    label array, the segmentation record and the preflight report."""
+    label array, the segmentation record and the preflight report (as a dict; when cell groups
+    were merged, the one step ``cells_plan`` made before it planned the blocks)."""
 
     cells: pd.DataFrame | None
     labels: zarr.Array
     record: SegmentationRecord
-    preflight: PreflightReport
+    preflight: dict
 
 
 def segment_input(cfg: SemConfig, seed: int, stack: Stack, labels_path, plan_path=None,
@@ -413,8 +414,11 @@ def segment_input(cfg: SemConfig, seed: int, stack: Stack, labels_path, plan_pat
     output), then the segmentation of the input into a Zarr label volume at ``labels_path``
     (int32, attributes ``voxel_um`` and ``segmentation``, the :class:`~tangle.sem.SegmentationRecord`):
     in this job, or, with ``block_jobs`` > 1, merged from the cell groups ``group_paths`` of
-    step ``cells_group`` on the block plan ``plan_path`` of step ``cells_plan``."""
-    report = check_input(cfg, seed, stack)
+    step ``cells_group`` on the block plan ``plan_path`` of step ``cells_plan`` (whose preflight
+    of the same stack is not repeated)."""
+    report = (io.read_provenance(plan_path) or {}).get("preflight") if group_paths else None
+    if report is None:
+        report = check_input(cfg, seed, stack).as_dict()
     memory = in_memory(cfg, stack)
     log.info("cells of %s (%s voxels, %s)", stack.source, "x".join(map(str, stack.shape)),
              "in memory" if memory else f"blockwise, blocks of {cfg.block_voxels}^3 voxels"
@@ -623,14 +627,18 @@ def group_job_resource(stage: str, resource: str, n_groups: int):
     """A rule's ``mem_mb`` or ``runtime`` (minutes) for a job of ``stage`` (the start of a
     :class:`~tangle.sem.job_plan.StagePlan` name) of ``n_groups`` group jobs: a function of the
     job's input ``plan`` (the block plan), so Snakemake evaluates it when the plan exists; twice
-    the projected cost plus 1 GB or 10 minutes."""
+    the projected cost plus 1 GB or 10 minutes. A ``stage`` that names no stage, or more than one,
+    is a ValueError here, when the rule is defined."""
     if resource not in ("mem_mb", "runtime"):
         raise ValueError(f"resource={resource!r} must be 'mem_mb' or 'runtime'")
+    names = [s.stage for s in plan_stages((512, 512, 512), 0.25, 192, max(n_groups, 1))]
+    index = [k for k, name in enumerate(names) if name.startswith(stage)]
+    if len(index) != 1:
+        raise ValueError(f"stage={stage!r} must start exactly one of the job plan's stages {names}")
 
     def estimate(wildcards, input):
         plan = load_plan(input.plan)
-        stages = plan_stages(plan.shape, min(plan.voxel_um), plan.core_voxels, n_groups)
-        row = next(s for s in stages if s.stage.startswith(stage))
+        row = plan_stages(plan.shape, min(plan.voxel_um), plan.core_voxels, n_groups)[index[0]]
         if resource == "mem_mb":
             return int(2 * row.mem_mb + 1000)
         return int(2 * row.seconds_per_job / 60 + 10)
