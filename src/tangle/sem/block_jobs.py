@@ -144,6 +144,11 @@ def _open_cell_group(path):
     return root, list(root.attrs["blocks"])
 
 
+def _window(lo, hi, origin) -> tuple[slice, ...]:
+    """The box [lo, hi) in the coordinates of an array that starts at ``origin``."""
+    return tuple(slice(int(a - o), int(b - o)) for a, b, o in zip(lo, hi, origin, strict=True))
+
+
 def merge_cell_groups(out, plan: BlockPlan, paths, threads: int | None = None) -> int:
     """Write the cells of the groups ``paths`` (:func:`write_cell_group`, in group order) into the
     label volume ``out`` (zeros on entry), numbered in block order as
@@ -169,8 +174,8 @@ def merge_cell_groups(out, plan: BlockPlan, paths, threads: int | None = None) -
     first = np.cumsum(counts) - counts
     side = [2 * c for c in getattr(out, "chunks", out.shape)]
     grid = [math.ceil(n / d) for n, d in zip(plan.shape, side, strict=True)]
-    tiles = [tuple(slice(i * d, min((i + 1) * d, n)) for i, d, n in zip(corner, side, plan.shape, strict=True))
-             for corner in np.ndindex(*grid)]
+    tiles = [tuple(slice(i * d, min((i + 1) * d, n))
+                   for i, d, n in zip(corner, side, plan.shape, strict=True)) for corner in np.ndindex(*grid)]
 
     def merge_tile(tile):
         lo = np.array([t.start for t in tile])
@@ -178,8 +183,8 @@ def merge_cell_groups(out, plan: BlockPlan, paths, threads: int | None = None) -
         buf = np.zeros(tuple(hi - lo), dtype=np.int32)
         for k in np.flatnonzero(np.all((starts < hi) & (stops > lo), axis=1)):
             a, b = np.maximum(starts[k], lo), np.minimum(stops[k], hi)
-            part = np.asarray(owned[k][tuple(slice(x - s, y - s) for x, y, s in zip(a, b, starts[k]))])
-            here = buf[tuple(slice(x - t, y - t) for x, y, t in zip(a, b, lo))]
+            part = np.asarray(owned[k][_window(a, b, starts[k])])
+            here = buf[_window(a, b, lo)]
             claim = (part > 0) & (here == 0)
             here[claim] = part[claim] + np.int32(first[k])
         out[tile] = buf

@@ -9,8 +9,9 @@ voxels (a block with its halo for the cells, the core for shapes and contacts; e
 whole) times the measured cost per voxel, its merge the stack's voxels times the merge cost per
 voxel; branch geometry costs the cells (the stack's volume times the cell density) times the
 measured cost per cell; the last merge (tables, meshes, coordination) the stack's voxels times its
-cost per voxel (its work grows with the branches, so with the volume). Jobs of a stage run ``cores`` at a time, the stages and merges one after
-another; file-system contention between many jobs is not modelled.
+cost per voxel (its work grows with the branches, so with the volume). Jobs of a stage run
+``cores`` at a time, the stages and merges one after another; file-system contention between many
+jobs is not modelled.
 """
 
 from __future__ import annotations
