@@ -49,9 +49,12 @@ class StageCosts:
     source: str
 
 
-# benchmarks/results/sem_jobs.md: `bench_sem_jobs.py --side-voxels 512 --runs 1:1,4:1,4:2` on an
-# idle two-core machine (a synthetic 512^3 stack of 0.25 um voxels, 7935 cells, blocks of 192^3),
-# from the Snakemake benchmark files of its four-job run on one core, job start-up included
+# benchmarks/results/sem.md (group-jobs section): `bench_sem_jobs.py --side-voxels 512 --runs
+# 1:1,4:1,4:2` on an idle two-core machine (a synthetic 512^3 stack of 0.25 um voxels, 7935 cells,
+# blocks of 192^3), from the Snakemake benchmark files of its four-job run on one core, job start-up
+# included. Kept over the later eight-job run of benchmarks/results/sem_jobs.md, whose per-voxel
+# costs fold in the start-up of twice as many jobs (about 10 s a group job); the merges have become
+# faster since (the cells merge 15.6 -> 11.2 s, sem_branches 7.7 -> 7.5 s at 512^3).
 MEASURED = StageCosts(
     plan_s=23.4,
     cells_ns=318.2,
@@ -63,7 +66,7 @@ MEASURED = StageCosts(
     block_bytes_per_voxel=58.7,
     geometry_peak_mb=761.5,
     cells_per_um3=7935 / 128.0**3,
-    source="benchmarks/results/sem_jobs.md",
+    source="benchmarks/results/sem.md",
 )
 
 
