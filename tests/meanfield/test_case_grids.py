@@ -6,8 +6,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from tangle.meanfield import DiscretisationParams, ModelParams, TunnelParams, traversal_times
-from tangle.meanfield.tunnel import case_cells
+from tangle.meanfield import DiscretisationParams, ModelParams, TunnelParams, case_cells, traversal_times
 
 MODEL = ModelParams()
 DISC = DiscretisationParams(2.5, 1000, 0.08, start_ramp_time_units=1.0, implicit_diffusivity=True)
