@@ -37,7 +37,7 @@ import zarr
 from tangle import io
 from tangle.progress import track
 from tangle.sem.analysis import require_cells
-from tangle.sem.blocks import BlockPlan, block_count, owned_cells
+from tangle.sem.blocks import BlockPlan, OwnedCells, block_count, owned_cells, write_owned
 from tangle.sem.blockwise_chain import (
     ShapeSums,
     block_contact_sums,
@@ -183,10 +183,8 @@ def merge_cell_groups(out, plan: BlockPlan, paths, threads: int | None = None) -
         buf = np.zeros(tuple(hi - lo), dtype=np.int32)
         for k in np.flatnonzero(np.all((starts < hi) & (stops > lo), axis=1)):
             a, b = np.maximum(starts[k], lo), np.minimum(stops[k], hi)
-            part = np.asarray(owned[k][_window(a, b, starts[k])])
-            here = buf[_window(a, b, lo)]
-            claim = (part > 0) & (here == 0)
-            here[claim] = part[claim] + np.int32(first[k])
+            write_owned(buf, OwnedCells(tuple(a - lo), np.asarray(owned[k][_window(a, b, starts[k])])),
+                        int(first[k]))
         out[tile] = buf
 
     for _ in track(map_in_threads(merge_tile, tiles, threads), total=len(tiles),
