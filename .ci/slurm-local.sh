@@ -13,7 +13,11 @@
 # and prints sacct's record of the jobs. SLURMTEST_BASECONFIG replaces config/smoke.yaml (e.g.
 # config/config.yaml) and SLURMTEST_CONFIG, YAML text, is added after it, e.g. the SEM chain fanned
 # out into group jobs:
-#   SLURMTEST_CONFIG=$'sem:\n  block_jobs: 4\n  max_in_memory_voxels: 0\n' .ci/slurm-local.sh run sem_branches The account and partition come from the command line, so
+#   SLURMTEST_CONFIG=$'sem:\n  block_jobs: 4\n  max_in_memory_voxels: 0\n' .ci/slurm-local.sh run sem_branches
+# SLURMTEST_STACK_FROM, a workflow folder of an earlier run of the same config (e.g. a run folder
+# kept by `benchmarks/bench_sem_jobs.py --keep`), lends its synthetic stack and bond model (copied
+# with their times, so Snakemake takes them as built); SLURMTEST_TIMEOUT (seconds, default 3600)
+# bounds the run. The account and partition come from the command line, so
 # the tracked profile stays untouched. Findings behind the choices (slurm.conf at
 # /etc/slurm/slurm.conf, slurmdbd needed by the plugin's defaults, SIGINT to stop snakemake):
 # shared/notes/slurm-single-node.md.
@@ -112,13 +116,19 @@ run() {
     rm -rf "$BASE/work" && mkdir -p "$BASE/work"
     cp -r "$REPO/Snakefile" "$REPO/workflow" "$REPO/config" "$BASE/work/"
     cd "$BASE/work"
+    if [ -n "${SLURMTEST_STACK_FROM:-}" ]; then  # the files bench_sem_jobs.py's share_stack copies
+        for f in sem/synthetic sem/bond_model.pkl benchmarks/sem_synthetic_stack.tsv benchmarks/sem_calibrate.tsv; do
+            mkdir -p "results/$(dirname "$f")"
+            cp -a "$SLURMTEST_STACK_FROM/results/$f" "results/$f"
+        done
+    fi
     local configs=("${SLURMTEST_BASECONFIG:-config/smoke.yaml}")
     if [ -n "${SLURMTEST_CONFIG:-}" ]; then
         printf '%s' "$SLURMTEST_CONFIG" > extra.yaml
         configs+=(extra.yaml)
     fi
     local start_time; start_time=$(date -u +%Y-%m-%dT%H:%M:%S)
-    timeout -s INT -k 30 3600 snakemake "${targets[@]}" --workflow-profile workflow/profiles/slurm \
+    timeout -s INT -k 30 "${SLURMTEST_TIMEOUT:-3600}" snakemake "${targets[@]}" --workflow-profile workflow/profiles/slurm \
         --configfile "${configs[@]}" \
         --default-resources slurm_account=root slurm_partition=debug \
         --slurm-init-seconds-before-status-checks 5
@@ -138,5 +148,5 @@ case "${1:-}" in
     start) start ;;
     run) shift; run "$@" ;;
     stop) stop ;;
-    *) sed -n '2,17p' "$0"; exit 2 ;;
+    *) sed -n '2,23p' "$0"; exit 2 ;;
 esac
