@@ -28,7 +28,7 @@ from pathlib import Path
 import pandas as pd
 from bench_sem import JOBS_SECTION, replace_section
 
-from tangle.sem.job_plan import StageCosts, plan_stages, projection_table
+from tangle.sem.job_plan import MEASURED, StageCosts, plan_stages, projection_table
 
 REPO = Path(__file__).resolve().parents[1]
 RESULTS = REPO / "benchmarks" / "results" / "sem_jobs.md"
@@ -95,12 +95,27 @@ def job_table(workdir: Path, after: float) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def measured_costs(jobs: pd.DataFrame, side_voxels: int, voxel_um: float, cells: int) -> StageCosts:
+def job_start_seconds(runs: dict) -> tuple[float, str]:
+    """The start-up a job pays, from two one-core runs of this benchmark with different job counts
+    (the extra job seconds over the extra jobs; the first run and the one-core run with the most
+    jobs), else :data:`tangle.sem.job_plan.MEASURED`'s; and where it comes from."""
+    one_core = [(name, r) for name, r in runs.items() if r["cores"] == 1]
+    if len(one_core) >= 2:
+        (name_a, a), (name_b, b) = one_core[0], max(one_core, key=lambda x: len(x[1]["jobs"]))
+        extra_jobs = len(b["jobs"]) - len(a["jobs"])
+        if extra_jobs > 0:
+            extra_s = b["jobs"].seconds.sum() - a["jobs"].seconds.sum()
+            return float(extra_s / extra_jobs), f"'{name_b}' against '{name_a}'"
+    return MEASURED.job_start_s, MEASURED.source
+
+
+def measured_costs(jobs: pd.DataFrame, side_voxels: int, voxel_um: float, cells: int,
+                   job_start_s: float) -> StageCosts:
     """The per-voxel and per-cell costs of :mod:`tangle.sem.job_plan` from the jobs of a fanned-out
-    run (job start-up included, as a cluster pays it), divided by the counts that model multiplies
-    them with (its stages at unit costs)."""
+    run, each stage's job seconds less ``job_start_s`` per job, divided by the counts that model
+    multiplies them with (its stages at unit costs)."""
     density = cells / (side_voxels * voxel_um) ** 3
-    unit = StageCosts(1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, density, "unit costs")
+    unit = StageCosts(1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, density, 0.0, "unit costs")
     _, cells_stage, merge, contacts, bonds, _, tables = plan_stages((side_voxels,) * 3, voxel_um, CORE, 1,
                                                                     costs=unit)
 
@@ -108,17 +123,21 @@ def measured_costs(jobs: pd.DataFrame, side_voxels: int, voxel_um: float, cells:
         rows = jobs.loc[jobs.job.str.fullmatch(name), column]
         return float(getattr(rows, how)())
 
+    def work(name):
+        return rule(name) - job_start_s * int(jobs.job.str.fullmatch(name).sum())
+
     return StageCosts(
-        plan_s=rule("sem_cells_plan"),
-        cells_ns=rule(r"sem_cells_group_\d+") / cells_stage.seconds_per_job,
-        contacts_ns=rule(r"sem_contacts_group_\d+") / contacts.seconds_per_job,
-        cells_merge_ns=rule("sem_cells") / merge.seconds_per_job,
-        bonds_ns=rule("sem_bonds") / bonds.seconds_per_job,
-        tables_ns=rule("sem_branches") / tables.seconds_per_job,
-        geometry_ms_per_cell=rule(r"sem_geometry_group_\d+") / cells * 1e3,
+        plan_s=work("sem_cells_plan"),
+        cells_ns=work(r"sem_cells_group_\d+") / cells_stage.seconds_per_job,
+        contacts_ns=work(r"sem_contacts_group_\d+") / contacts.seconds_per_job,
+        cells_merge_ns=work("sem_cells") / merge.seconds_per_job,
+        bonds_ns=work("sem_bonds") / bonds.seconds_per_job,
+        tables_ns=work("sem_branches") / tables.seconds_per_job,
+        geometry_ms_per_cell=work(r"sem_geometry_group_\d+") / cells * 1e3,
         block_bytes_per_voxel=rule(r"sem_cells_group_\d+", "peak_mb", "max") / cells_stage.mem_mb,
         geometry_peak_mb=rule(r"sem_geometry_group_\d+", "peak_mb", "max"),
         cells_per_um3=density,
+        job_start_s=job_start_s,
         source="benchmarks/results/sem_jobs.md",
     )
 
@@ -154,7 +173,7 @@ def main():
         settle()
         before, start = load(), time.time()
         wall = snakemake(work, "sem_branches", cores)
-        runs[name] = {"work": work, "wall": wall, "load": (before, load()),
+        runs[name] = {"work": work, "wall": wall, "cores": cores, "load": (before, load()),
                       "jobs": job_table(work, start)}
         print(f"{name}: {wall:.1f} s (load {before} -> {load()})", flush=True)
     ref = next(iter(runs.values()))
@@ -179,20 +198,24 @@ def main():
         lines += [f"'{name}' against the first run: byte-identical tables {len(same)} of {len(TABLES)} "
                   f"({', '.join(same)}); meshes {len(same_meshes)} of {len(meshes)}.", ""]
     cells = len(pd.read_csv(fan["work"] / "results" / "sem" / "cells.csv"))
-    costs = measured_costs(fan["jobs"], args.side_voxels, args.voxel_um, cells)
+    job_start_s, start_source = job_start_seconds(runs)
+    costs = measured_costs(fan["jobs"], args.side_voxels, args.voxel_um, cells, job_start_s)
     cubes = {f"{args.side_voxels}^3": (args.side_voxels,) * 3,
              "800^3 (the paper's 4000^3 cube of 50 nm binned 5x)": (800,) * 3,
              "1024^3": (1024,) * 3, "2048^3": (2048,) * 3, "4000^3": (4000,) * 3}
     summary = [f"## The blockwise chain as group jobs, and projections (`bench_sem_jobs.py`, "
                f"{args.side_voxels}^3)", "", *lines[2:]]
     projection = [
-        "### Per-block costs for tangle.sem.job_plan (one core per job, start-up included)", "",
+        "### Per-block costs for tangle.sem.job_plan (one core per job)", "",
+        f"From the run '{next(n for n, r in runs.items() if r is fan)}'; the start-up of a job "
+        f"({job_start_s:.1f} s) from {start_source}, taken out of the per-voxel costs.", "",
         "```", repr(costs), "```", "",
         f"### Projected wall time at {args.voxel_um} um voxels (tangle.sem.job_plan, these costs)", "",
         "Assumptions: the costs above (one core per job, the measurement stack's cell density and "
-        "look), one job per core and stage, every block counted whole, the plan and the merges one "
-        "after another on one core, no file-system contention between jobs. At 50 nm the paper's "
-        "cells are five times wider in voxels: its 4000^3 cube binned 5x to 0.25 um is the 800^3 row; "
+        "look), one job per core and stage, each paying the start-up, every block counted whole, the "
+        "plan and the merges one after another on one core, no file-system contention between jobs "
+        "and no slowdown of jobs sharing a machine. At 50 nm the paper's cells are five times wider "
+        "in voxels: its 4000^3 cube binned 5x to 0.25 um is the 800^3 row; "
         "the 4000^3 row is a 1 mm cube at 0.25 um. 'serial_hours' is the whole chain on one core. "
         "Beyond about 16 cores the serial merges dominate (the label-volume write of the cells merge "
         "is most of it).", "",

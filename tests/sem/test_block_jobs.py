@@ -172,17 +172,22 @@ def test_the_job_plan_adds_its_stages_and_divides_the_fanned_out_ones_by_the_cor
     from tangle.sem.job_plan import MEASURED, plan_stages, projected_wall_seconds
 
     shape = (512, 512, 512)
+    start = MEASURED.job_start_s
+    assert start > 0
     one = plan_stages(shape, 0.25, 192, 1)
     many = plan_stages(shape, 0.25, 192, 27)
     # 27 blocks of 192^3 (+ a 56-voxel halo, clipped to the stack): one job per block
     assert [s.jobs for s in many] == [1, 27, 1, 27, 1, 27, 1]
-    assert one[1].seconds_per_job == pytest.approx(27 * 304**3 * MEASURED.cells_ns * 1e-9)
-    assert many[1].seconds_per_job == pytest.approx(one[1].seconds_per_job / 27)
+    assert one[1].seconds_per_job == pytest.approx(start + 27 * 304**3 * MEASURED.cells_ns * 1e-9)
+    # the work is divided among the jobs, the start-up is paid by each
+    assert many[1].seconds_per_job - start == pytest.approx((one[1].seconds_per_job - start) / 27)
     serial = projected_wall_seconds(one, 1)
     assert serial == pytest.approx(sum(s.seconds_per_job for s in one))
     merges = sum(one[k].seconds_per_job for k in (0, 2, 4, 6))  # the plan and the three merges
-    assert projected_wall_seconds(many, 27) == pytest.approx(merges + (serial - merges) / 27)
-    assert projected_wall_seconds(many, 10) == pytest.approx(merges + 3 * (serial - merges) / 27)
+    fanned_work = serial - merges - 3 * start
+    assert projected_wall_seconds(many, 27) == pytest.approx(merges + 3 * start + fanned_work / 27)
+    # ten cores: three rounds of jobs per fanned-out stage, each round paying the start-up
+    assert projected_wall_seconds(many, 10) == pytest.approx(merges + 9 * start + 3 * fanned_work / 27)
     with pytest.raises(ValueError, match="block_jobs=0"):
         plan_stages(shape, 0.25, 192, 0)
 

@@ -9,9 +9,10 @@ voxels (a block with its halo for the cells, the core for shapes and contacts; e
 whole) times the measured cost per voxel, its merge the stack's voxels times the merge cost per
 voxel; branch geometry costs the cells (the stack's volume times the cell density) times the
 measured cost per cell; the last merge (tables, meshes, coordination) the stack's voxels times its
-cost per voxel (its work grows with the branches, so with the volume). Jobs of a stage run
-``cores`` at a time, the stages and merges one after another; file-system contention between many
-jobs is not modelled.
+cost per voxel (its work grows with the branches, so with the volume). Every job also pays a
+fixed start-up (the process, imports, numba's cache, opening the plan and the volumes). Jobs of a
+stage run ``cores`` at a time, the stages and merges one after another; file-system contention
+between many jobs and the slowdown of jobs sharing a machine's memory are not modelled.
 """
 
 from __future__ import annotations
@@ -34,7 +35,8 @@ class StageCosts:
     block with its halo for ``cells``, of a block core for ``contacts``, of the stack for the
     merges: ``cells_merge``, ``bonds`` and ``tables``), milliseconds per cell for the
     branch ``geometry``, peak bytes per voxel of a block with its halo, the peak of a geometry job,
-    the cell density (cells per um^3) of the measurement stack, and where the numbers come from."""
+    the cell density (cells per um^3) of the measurement stack, the start-up every job pays
+    (``job_start_s``, seconds; not in the per-voxel costs), and where the numbers come from."""
 
     plan_s: float
     cells_ns: float
@@ -46,6 +48,7 @@ class StageCosts:
     block_bytes_per_voxel: float
     geometry_peak_mb: float
     cells_per_um3: float
+    job_start_s: float
     source: str
 
 
@@ -66,6 +69,7 @@ MEASURED = StageCosts(
     block_bytes_per_voxel=58.7,
     geometry_peak_mb=761.5,
     cells_per_um3=7935 / 128.0**3,
+    job_start_s=5.2,
     source="benchmarks/results/sem.md",
 )
 
@@ -95,17 +99,20 @@ def plan_stages(shape, voxel_um: float, core_voxels: int, block_jobs: int, halo_
     voxels = float(np.prod(shape, dtype=np.float64))
     cells = voxels * voxel_um**3 * costs.cells_per_um3
     block_mb = with_halo * costs.block_bytes_per_voxel / 1e6
+
+    def stage(name, n_jobs, work_s, mem_mb):
+        return StagePlan(name, n_jobs, costs.job_start_s + work_s, mem_mb)
+
     return [
-        StagePlan("cells: block plan", 1, costs.plan_s, block_mb),
-        StagePlan("cells: block groups", jobs, per_job * with_halo * costs.cells_ns * 1e-9, block_mb),
-        StagePlan("cells: merge and per-cell table", 1, voxels * costs.cells_merge_ns * 1e-9, block_mb),
-        StagePlan("shapes and contacts: block groups", jobs,
-                  per_job * float(core_voxels) ** 3 * costs.contacts_ns * 1e-9, block_mb),
-        StagePlan("bud-scar rings, bonds, branches", 1, voxels * costs.bonds_ns * 1e-9, block_mb),
-        StagePlan("branch geometry: branch groups", block_jobs,
-                  cells / block_jobs * costs.geometry_ms_per_cell * 1e-3, costs.geometry_peak_mb),
-        StagePlan("tables, meshes, coordination", 1, voxels * costs.tables_ns * 1e-9,
-                  costs.geometry_peak_mb),
+        stage("cells: block plan", 1, costs.plan_s, block_mb),
+        stage("cells: block groups", jobs, per_job * with_halo * costs.cells_ns * 1e-9, block_mb),
+        stage("cells: merge and per-cell table", 1, voxels * costs.cells_merge_ns * 1e-9, block_mb),
+        stage("shapes and contacts: block groups", jobs,
+              per_job * float(core_voxels) ** 3 * costs.contacts_ns * 1e-9, block_mb),
+        stage("bud-scar rings, bonds, branches", 1, voxels * costs.bonds_ns * 1e-9, block_mb),
+        stage("branch geometry: branch groups", block_jobs,
+              cells / block_jobs * costs.geometry_ms_per_cell * 1e-3, costs.geometry_peak_mb),
+        stage("tables, meshes, coordination", 1, voxels * costs.tables_ns * 1e-9, costs.geometry_peak_mb),
     ]
 
 
