@@ -3,6 +3,8 @@ blockwise path: bit-identical labels, shapes, contacts, bonds, branches and geom
 of groups, at two block sizes; the merges refuse groups that miss, repeat or half-write blocks."""
 
 import importlib.util
+import itertools
+import math
 from pathlib import Path
 
 import numpy as np
@@ -14,9 +16,9 @@ from hypothesis import strategies as st
 
 from tangle.sem.analysis import analyse_labels, find_cells, with_coordination
 from tangle.sem.block_jobs import (
+    block_group,
     chain_from_groups,
     geometry_share,
-    group_range,
     labels_from_groups,
     load_chain,
     load_plan,
@@ -29,7 +31,7 @@ from tangle.sem.block_jobs import (
     write_contact_group,
     write_geometry_group,
 )
-from tangle.sem.blocks import OwnedCells, plan_blocks, write_owned
+from tangle.sem.blocks import OwnedCells, block_count, core_blocks, plan_blocks, with_halo, write_owned
 from tangle.sem.branches import BranchGeometryParams, kept_branches
 from tangle.sem.chain import ChainParams, SegmentationRecord, calibrate
 from tangle.sem.segment import SegmentParams
@@ -39,11 +41,30 @@ GEOMETRY = BranchGeometryParams(min_branch_cells=3)
 PARAMS = ChainParams(SegmentParams(marker_depth_um=0.5))
 
 
-@given(st.integers(0, 300), st.integers(1, 40))
-def test_groups_split_the_items_into_consecutive_runs(n, groups):
-    runs = [group_range(n, g, groups) for g in range(groups)]
-    assert [i for r in runs for i in r] == list(range(n))
-    assert max(len(r) for r in runs) - min(len(r) for r in runs) <= 1
+@given(st.tuples(*[st.integers(1, 90)] * 3), st.integers(16, 40), st.integers(0, 12), st.integers(1, 12))
+def test_block_groups_are_consecutive_runs_of_nearly_equal_voxels(shape, core, halo, groups):
+    parts = [block_group(shape, core, (halo,) * 3, g, groups) for g in range(groups)]
+    assert [i for p in parts for i in p.tolist()] == list(range(block_count(shape, core)))
+    # restated: every block's voxels with its halo, clipped to the stack
+    voxels = []
+    for z, y, x in itertools.product(*[range(0, s, core) for s in shape]):
+        voxels.append(math.prod(min(a + core + halo, s) - max(a - halo, 0)
+                                for a, s in zip((z, y, x), shape, strict=True)))
+    voxels = np.asarray(voxels, dtype=float)
+    share = voxels.sum() / groups
+    for p in parts:
+        assert voxels[p].sum() <= share + voxels.max() + 1e-9
+
+
+def test_block_groups_give_the_thin_far_blocks_to_fuller_groups():
+    # 1024 = 5 x 192 + 64: four groups of 54 consecutive blocks would differ by 40% in voxels
+    shape, halo = (1024,) * 3, (56, 56, 56)
+    voxels = np.array([math.prod(s.stop - s.start for s in with_halo(c, halo, shape))
+                       for c in core_blocks(shape, (192,) * 3)], dtype=float)
+    by_count = [voxels[54 * g:54 * (g + 1)].sum() for g in range(4)]
+    assert max(by_count) / min(by_count) > 1.4
+    by_voxels = [voxels[block_group(shape, 192, halo, g, 4)].sum() for g in range(4)]
+    assert max(by_voxels) / min(by_voxels) < 1.03
 
 
 @given(st.lists(st.integers(0, 50), max_size=60), st.integers(1, 12))
@@ -58,9 +79,9 @@ def test_weighted_groups_are_consecutive_and_balanced(weights, groups):
 
 def test_group_arguments_are_checked():
     with pytest.raises(ValueError, match="n_groups=0"):
-        group_range(5, 0, 0)
+        block_group((32, 32, 32), 16, (0, 0, 0), 0, 0)
     with pytest.raises(ValueError, match=r"group=3 must be in 0\.\.2"):
-        group_range(5, 3, 3)
+        block_group((32, 32, 32), 16, (0, 0, 0), 3, 3)
 
 
 @pytest.fixture(scope="module")

@@ -37,7 +37,15 @@ import zarr
 from tangle import io
 from tangle.progress import track
 from tangle.sem.analysis import require_cells
-from tangle.sem.blocks import BlockPlan, OwnedCells, block_count, owned_cells, write_owned
+from tangle.sem.blocks import (
+    BlockPlan,
+    OwnedCells,
+    block_count,
+    core_blocks,
+    owned_cells,
+    with_halo,
+    write_owned,
+)
 from tangle.sem.blockwise_chain import (
     ShapeSums,
     block_contact_sums,
@@ -60,14 +68,17 @@ from tangle.sem.stack_io import Stack
 from tangle.threads import map_in_threads
 
 
-def group_range(n_items: int, group: int, n_groups: int) -> range:
-    """The items (0..n_items-1, in order) of group ``group`` of ``n_groups`` consecutive groups of
-    nearly equal size (a group may be empty when there are more groups than items)."""
-    if n_groups < 1:
-        raise ValueError(f"n_groups={n_groups} must be >= 1")
+def block_group(shape, core_voxels: int, halo, group: int, n_groups: int) -> np.ndarray:
+    """The blocks (in :func:`~tangle.sem.blocks.core_blocks` order) of group ``group`` of
+    ``n_groups`` consecutive groups of nearly equal work: :func:`weighted_groups` of each block's
+    voxels with a halo of ``halo`` voxels per axis (clipped to ``shape``; zeros for the cores
+    alone). Counting blocks instead would leave the groups that hold the thin blocks at the stack's
+    far faces short of work, and the other groups late."""
     if not 0 <= group < n_groups:
-        raise ValueError(f"group={group} must be in 0..{n_groups - 1}")
-    return range(group * n_items // n_groups, (group + 1) * n_items // n_groups)
+        raise ValueError(f"group={group} must be in 0..{n_groups - 1} (n_groups={n_groups} >= 1)")
+    cores = core_blocks(shape, (core_voxels,) * 3)
+    voxels = [math.prod(s.stop - s.start for s in with_halo(c, halo, shape)) for c in cores]
+    return weighted_groups(voxels, n_groups)[group]
 
 
 def weighted_groups(weights, n_groups: int) -> list[np.ndarray]:
@@ -107,10 +118,11 @@ def load_plan(path) -> BlockPlan:
 # ---- stage 1: cells -------------------------------------------------------------------------------
 def write_cell_group(stack: Stack, plan: BlockPlan, params: SegmentParams, group: int, n_groups: int,
                      path) -> int:
-    """Segment the blocks of group ``group`` (:func:`group_range` of the plan's blocks) and write
-    the cells each owns into the Zarr group ``path`` (one array ``b<block>`` per block, its stack
-    start as attribute); returns the number of cells. The group is marked complete last."""
-    blocks = group_range(len(plan.cores), group, n_groups)
+    """Segment the blocks of group ``group`` (:func:`block_group` of the plan's blocks with their
+    halo) and write the cells each owns into the Zarr group ``path`` (one array ``b<block>`` per
+    block, its stack start as attribute); returns the number of cells. The group is marked complete
+    last."""
+    blocks = block_group(plan.shape, plan.core_voxels, plan.halo, group, n_groups).tolist()
     root = zarr.open_group(str(path), mode="w")
     found = 0
     for block in track(list(blocks), desc=f"segmentation blocks of group {group}"):
@@ -211,7 +223,7 @@ def write_contact_group(labels, image, record: SegmentationRecord, voxel_um, rea
     """The moment sums and contact face sums of the blocks of group ``group``, written to the
     ``.npz`` file ``path`` (atomically)."""
     gains = record_gains(record)
-    blocks = group_range(block_count(labels.shape, core_voxels), group, n_groups)
+    blocks = block_group(labels.shape, core_voxels, (0, 0, 0), group, n_groups).tolist()
     sums = shape_sums(labels, voxel_um, record.n_cells, core_voxels, blocks)
     faces = block_contact_sums(labels, image, gains, voxel_um, record.smooth_um, reach_um, core_voxels,
                                record.appearance, blocks)
