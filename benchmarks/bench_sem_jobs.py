@@ -1,16 +1,16 @@
-"""The blockwise SEM chain as group jobs through Snakemake: one job on one core against J group
-jobs per stage on C cores, on the same synthetic stack, in one benchmark run.
+"""The blockwise SEM chain as group jobs through Snakemake: one job on one core against J group jobs
+per stage on C cores, on the same synthetic stack, in one benchmark run.
 
 Run as ``python benchmarks/bench_sem_jobs.py [--side-voxels 512] [--runs 1:1,4:2] [--output F]
-[--stack-from DIR] [--keep]``: one copy of the workflow per run in a scratch folder; the first builds
-the synthetic stack and the bond model (untimed; or copies them from ``DIR``, a kept run folder of
-the same size), the others copy them, then ``snakemake sem_branches`` is timed with
-``sem.block_jobs: J`` on C cores for every ``J:C`` of ``--runs`` (every stack blockwise:
-``max_in_memory_voxels: 0``). Writes ``benchmarks/results/sem_jobs.md`` (or ``F``): wall times and
-their ratios to the first run, every job's seconds and peak memory (Snakemake's benchmark files),
-whether each run's tables and meshes are byte-identical to the first's, the per-voxel costs that
-``tangle.sem.job_plan`` uses (from the run with the most jobs), and the machine's load average
-before and after each timed run.
+[--stack-from DIR] [--keep]``: one copy of the workflow per run in a scratch folder; the first
+builds the synthetic stack and the bond model (untimed; or copies them from ``DIR``, a kept run
+folder of the same size; a change of the rules' code since does not rebuild them), the others copy
+them, then ``snakemake sem_branches`` is timed with ``sem.block_jobs: J`` on C cores for every
+``J:C`` of ``--runs`` (every stack blockwise: ``max_in_memory_voxels: 0``). Writes
+``benchmarks/results/sem_jobs.md`` (or ``F``): wall times and their ratios to the first run, every
+job's seconds and peak memory (Snakemake's benchmark files), whether each run's tables and meshes
+are byte-identical to the first's, the per-voxel costs that ``tangle.sem.job_plan`` uses (from the
+run with the most jobs), and the machine's load average before and after each timed run.
 """
 
 from __future__ import annotations
@@ -75,9 +75,14 @@ def share_stack(first: Path, work: Path) -> None:
 
 
 def snakemake(workdir: Path, target: str, cores: int) -> float:
+    """Wall seconds of ``snakemake target`` on ``cores`` cores in ``workdir``. A changed rule code
+    does not rerun a job (the shared stack: one stack for every run, also one built by an older
+    commit's code with ``--stack-from``; the timed jobs have no outputs yet)."""
     t0 = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-m", "snakemake", target, "--cores", str(cores), "--configfile",
-                           "config/config.yaml", "bench.yaml"], cwd=workdir, capture_output=True, text=True)
+    proc = subprocess.run([sys.executable, "-m", "snakemake", target, "--cores", str(cores),
+                           "--rerun-triggers", "mtime", "params", "input", "software-env",
+                           "--configfile", "config/config.yaml", "bench.yaml"],
+                          cwd=workdir, capture_output=True, text=True)
     if proc.returncode:
         raise RuntimeError(f"{target} in {workdir} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
     return time.perf_counter() - t0
