@@ -52,25 +52,25 @@ class StageCosts:
     source: str
 
 
-# benchmarks/results/sem.md (group-jobs section): `bench_sem_jobs.py --side-voxels 512 --runs
-# 1:1,4:1,4:2` on an idle two-core machine (a synthetic 512^3 stack of 0.25 um voxels, 7935 cells,
-# blocks of 192^3), from the Snakemake benchmark files of its four-job run on one core, job start-up
-# included. Kept over the later eight-job run of benchmarks/results/sem_jobs.md, whose per-voxel
-# costs fold in the start-up of twice as many jobs (about 10 s a group job); the merges have become
-# faster since (the cells merge 15.6 -> 11.2 s, sem_branches 7.7 -> 7.5 s at 512^3).
+# benchmarks/results/sem_jobs.md: `bench_sem_jobs.py --side-voxels 1024 --runs 1:1,4:2` on an idle
+# two-core machine (a synthetic 1024^3 stack of 0.25 um voxels, 61675 cells, blocks of 192^3), from
+# the Snakemake benchmark files of its four-job run on two cores: two group jobs at a time (each
+# about 7% slower than alone), the merges on two threads; less the start-up per job, which comes
+# from the eight- against the one-job run on one core at 512^3 (602.3 against 467.0 job seconds,
+# 26 jobs more).
 MEASURED = StageCosts(
-    plan_s=23.4,
-    cells_ns=318.2,
-    contacts_ns=311.1,
-    cells_merge_ns=116.5,
-    bonds_ns=64.9,
-    tables_ns=57.4,
-    geometry_ms_per_cell=12.42,
-    block_bytes_per_voxel=58.7,
-    geometry_peak_mb=761.5,
-    cells_per_um3=7935 / 128.0**3,
+    plan_s=30.2,
+    cells_ns=445.2,
+    contacts_ns=324.1,
+    cells_merge_ns=41.3,
+    bonds_ns=30.0,
+    tables_ns=31.2,
+    geometry_ms_per_cell=17.03,
+    block_bytes_per_voxel=59.5,
+    geometry_peak_mb=2466.8,
+    cells_per_um3=61675 / 256.0**3,
     job_start_s=5.2,
-    source="benchmarks/results/sem.md",
+    source="benchmarks/results/sem_jobs.md",
 )
 
 
