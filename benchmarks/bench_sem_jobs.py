@@ -211,16 +211,17 @@ def main():
     summary = [f"## The blockwise chain as group jobs, and projections (`bench_sem_jobs.py`, "
                f"{args.side_voxels}^3)", "", *lines[2:]]
     projection = [
-        "### Per-block costs for tangle.sem.job_plan (one core per job)", "",
+        "### Per-block costs for tangle.sem.job_plan (one core per group job)", "",
         f"From the run '{next(n for n, r in runs.items() if r is fan)}'; the start-up of a job "
         f"({job_start_s:.1f} s) from {start_source}, taken out of the per-voxel costs.", "",
         "```", repr(costs), "```", "",
         f"### Projected wall time at {args.voxel_um} um voxels (tangle.sem.job_plan, these costs)", "",
-        "Assumptions: the costs above (one core per job, the measurement stack's cell density and "
-        "look), one job per core and stage, each paying the start-up, every block counted whole, the "
-        "plan and the merges one after another on one core, no file-system contention between jobs "
-        "and no slowdown of jobs sharing a machine. At 50 nm the paper's cells are five times wider "
-        "in voxels: its 4000^3 cube binned 5x to 0.25 um is the 800^3 row; "
+        f"Assumptions: the costs above as that run measured them ({fan['cores']} core(s): group jobs "
+        f"{fan['cores']} at a time, each slowed by the others sharing the machine, and the merges on up "
+        f"to {fan['cores']} threads), the measurement stack's cell density and look; one job per core "
+        "and stage, each paying the start-up; every block counted whole; the plan and the merges one "
+        "after another; no file-system contention between jobs. At 50 nm the paper's cells are five "
+        "times wider in voxels: its 4000^3 cube binned 5x to 0.25 um is the 800^3 row; "
         "the 4000^3 row is a 1 mm cube at 0.25 um. 'serial_hours' is the whole chain on one core. "
         "Beyond about 16 cores the serial merges dominate (the label-volume write of the cells merge "
         "is most of it).", "",
