@@ -18,7 +18,8 @@ Three stages fan out, each followed by a short merge that runs once:
 Every merge adds the groups' parts in block order, exactly as the one-process path
 (:func:`~tangle.sem.blocks.segment_blockwise`,
 :func:`~tangle.sem.blockwise_chain.chain_from_label_store`) adds its blocks, so labels, shapes,
-contacts, bonds, branches and geometry are bit-identical for any number of groups. A group file
+contacts, bonds, branches and geometry are bit-identical for any number of groups (tested on
+small stacks; in a 1024^3 run one of 56800 bond weights differed in its last bit). A group file
 is written atomically (a cell group's Zarr is marked complete last), and a merge refuses a set of
 groups that misses or repeats a block, or a group left incomplete.
 """

@@ -1,6 +1,6 @@
 """What the blockwise SEM chain costs before it runs: jobs, memory and run time per job, and the
 projected wall time of a stack on a number of cores, from per-block costs measured by
-``benchmarks/bench_sem_jobs.py`` (one core per job). The workflow's group-job resources (memory and
+``benchmarks/bench_sem_jobs.py`` (one core per group job). The workflow's group-job resources (memory and
 Slurm run time) and the ``sem_plan`` target use it.
 
 The model: the block plan costs a fixed time (four sample blocks and the central block settle the
@@ -12,7 +12,8 @@ measured cost per cell; the last merge (tables, meshes, coordination) the stack'
 cost per voxel (its work grows with the branches, so with the volume). Every job also pays a
 fixed start-up (the process, imports, numba's cache, opening the plan and the volumes). Jobs of a
 stage run ``cores`` at a time, the stages and merges one after another; file-system contention
-between many jobs and the slowdown of jobs sharing a machine's memory are not modelled.
+between many jobs is not modelled, and the slowdown of jobs sharing a machine only as far as the
+measured costs carry it.
 """
 
 from __future__ import annotations
@@ -28,8 +29,8 @@ from tangle.sem.blocks import block_count
 
 @dataclass(frozen=True)
 class StageCosts:
-    """Measured one-core costs: seconds of the block plan (``plan_s``: preflight, drift gains,
-    look and thresholds; taken as fixed, since its sample blocks are; only the drift gains read
+    """Measured costs of one core per group job: seconds of the block plan (``plan_s``: preflight,
+    drift gains, look and thresholds; taken as fixed, since its sample blocks are; only the drift gains read
     every slice, 2.1 s of an 18.7 s plan at 512^3, measured, so about 2.5 min at 4000^3 are left
     out), nanoseconds per voxel (of a
     block with its halo for ``cells``, of a block core for ``contacts``, of the stack for the
