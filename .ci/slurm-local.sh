@@ -122,13 +122,15 @@ run() {
             cp -a "$SLURMTEST_STACK_FROM/results/$f" "results/$f"
         done
     fi
+    local triggers=()  # a lent stack has no code record here: Snakemake's code trigger would rebuild it
+    [ -z "${SLURMTEST_STACK_FROM:-}" ] || triggers=(--rerun-triggers mtime params input software-env)
     local configs=("${SLURMTEST_BASECONFIG:-config/smoke.yaml}")
     if [ -n "${SLURMTEST_CONFIG:-}" ]; then
         printf '%s' "$SLURMTEST_CONFIG" > extra.yaml
         configs+=(extra.yaml)
     fi
     local start_time; start_time=$(date -u +%Y-%m-%dT%H:%M:%S)
-    timeout -s INT -k 30 "${SLURMTEST_TIMEOUT:-3600}" snakemake "${targets[@]}" --workflow-profile workflow/profiles/slurm \
+    timeout -s INT -k 30 "${SLURMTEST_TIMEOUT:-3600}" snakemake "${targets[@]}" --workflow-profile workflow/profiles/slurm "${triggers[@]}" \
         --configfile "${configs[@]}" \
         --default-resources slurm_account=root slurm_partition=debug \
         --slurm-init-seconds-before-status-checks 5

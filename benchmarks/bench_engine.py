@@ -354,9 +354,21 @@ def collision_section(out, a, b, t_contact, u, quick):
         fcl_test(rots[i], ts[i])
     fcl_test_only = (time.process_time() - t0) / n
     th = kc.collides_many(rots[:5], ts[:5], coll)
+    coll.samples.witness[0] = -1
     t0 = time.process_time()
     th = np.array([kc.collides(rots[i], ts[i], coll) for i in range(n)])
     tangle_test = (time.process_time() - t0) / n
+    shuffled = rng.permutation(n)  # the same poses out of order: the witness of the last hit helps less
+    coll.samples.witness[0] = -1
+    t0 = time.process_time()
+    for i in shuffled:
+        kc.collides(rots[i], ts[i], coll)
+    tangle_shuffled = (time.process_time() - t0) / n
+    far = ts[0] + 1e4  # a pose far from the static body: the call's floor (dispatch, the cull)
+    t0 = time.process_time()
+    for _ in range(n):
+        kc.collides(rots[0], far, coll)
+    tangle_floor = (time.process_time() - t0) / n
     out(f"{n} proposed poses of fcl's walk (python-fcl, OBBRSS BVH of the 48-segment meshes, "
         f"numpy pose maths); fcl finds {int(fh.sum())} collisions. tangle at h = {h} um (bound "
         f"{0.5 * h} um), surface index built in {setup:.2f} CPU s.")
@@ -368,9 +380,15 @@ def collision_section(out, a, b, t_contact, u, quick):
         "| 1x |")
     out(f"| tangle exact narrow phase | {int(th.sum())} | {int(np.sum(fh & ~th))} | "
         f"{tangle_test * 1e6:.1f} | - | {fcl_test_only / tangle_test:.2f}x |")
+    out(f"| tangle, the same poses shuffled | {int(th.sum())} | {int(np.sum(fh & ~th))} | "
+        f"{tangle_shuffled * 1e6:.1f} | - | {fcl_test_only / tangle_shuffled:.2f}x |")
     out()
     out("tangle's extra collisions are poses whose gap is below its stated bound of half a voxel; "
-        "the accuracy study (results/accuracy/engine.csv) measures the widest one.")
+        "the accuracy study (results/accuracy/engine.csv) measures the widest one. tangle tries the "
+        "sample that hit in the last colliding pose first (its witness); in the walk's order that "
+        "settles most collisions at once, shuffled the poses lose that coherence. Each call from "
+        f"Python pays numba's dispatch of the bundle's arrays: a pose far from the static body costs "
+        f"{tangle_floor * 1e6:.1f} us.")
     out()
     return fcl_test_only / tangle_test
 

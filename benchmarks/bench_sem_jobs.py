@@ -2,15 +2,18 @@
 per stage on C cores, on the same synthetic stack, in one benchmark run.
 
 Run as ``python benchmarks/bench_sem_jobs.py [--side-voxels 512] [--runs 1:1,4:2] [--output F]
-[--stack-from DIR] [--keep]``: one copy of the workflow per run in a scratch folder; the first
-builds the synthetic stack and the bond model (untimed; or copies them from ``DIR``, a kept run
-folder of the same size; a change of the rules' code since does not rebuild them), the others copy
-them, then ``snakemake sem_branches`` is timed with ``sem.block_jobs: J`` on C cores for every
-``J:C`` of ``--runs`` (every stack blockwise: ``max_in_memory_voxels: 0``). Writes
+[--stack-from DIR] [--memory-from RUN] [--keep]``: one copy of the workflow per run in a scratch
+folder; the first builds the synthetic stack and the bond model (untimed; or copies them from
+``DIR``, a kept run folder of the same size; a change of the rules' code since does not rebuild
+them), the others copy them, then ``snakemake sem_branches`` is timed with ``sem.block_jobs: J``
+on C cores for every ``J:C`` of ``--runs`` (every stack blockwise: ``max_in_memory_voxels: 0``).
+Writes
 ``benchmarks/results/sem_jobs.md`` (or ``F``): wall times and their ratios to the first run, every
 job's seconds and peak memory (Snakemake's benchmark files), whether each run's tables and meshes
 are byte-identical to the first's, the per-voxel costs that ``tangle.sem.job_plan`` uses (from the
-run with the most jobs), and the machine's load average before and after each timed run.
+run with the most jobs; the merges' memory as a line through that run's peaks and those of
+``RUN``, a kept fanned-out run folder of another size, else through the origin), and the machine's
+load average before and after each timed run.
 """
 
 from __future__ import annotations
@@ -28,7 +31,8 @@ from pathlib import Path
 import pandas as pd
 from bench_sem import JOBS_SECTION, replace_section
 
-from tangle.sem.job_plan import MEASURED, StageCosts, plan_stages, projection_table
+from tangle.sem.block_jobs import load_plan
+from tangle.sem.job_plan import MEASURED, MergeMemory, StageCosts, plan_stages, projection_table
 
 REPO = Path(__file__).resolve().parents[1]
 RESULTS = REPO / "benchmarks" / "results" / "sem_jobs.md"
@@ -114,13 +118,39 @@ def job_start_seconds(runs: dict) -> tuple[float, str]:
     return MEASURED.job_start_s, MEASURED.source
 
 
-def measured_costs(jobs: pd.DataFrame, side_voxels: int, voxel_um: float, cells: int,
-                   job_start_s: float) -> StageCosts:
+MERGES = {"cells_merge_mem": "sem_cells", "bonds_mem": "sem_bonds", "tables_mem": "sem_branches"}
+
+
+def merge_memory(jobs: pd.DataFrame, side_voxels: int, other: tuple[pd.DataFrame, int] | None) -> dict:
+    """Each merge's :class:`MergeMemory`: the line through this run's peak and ``other``'s (the jobs
+    and side of a fanned-out run of another size; a falling line is taken flat at the larger
+    peak), or without it the line through the origin (an upper bound)."""
+    def peak(table, rule):
+        return float(table.loc[table.job == rule, "peak_mb"].max())
+
+    out = {}
+    for field, rule in MERGES.items():
+        v1, p1 = float(side_voxels) ** 3, peak(jobs, rule)
+        if other is None:
+            out[field] = MergeMemory(0.0, p1 * 1e6 / v1)
+            continue
+        v2, p2 = float(other[1]) ** 3, peak(other[0], rule)
+        slope = max((p1 - p2) / (v1 - v2) * 1e6, 0.0)
+        out[field] = MergeMemory(max(p1, p2) if slope == 0 else p1 - slope * v1 / 1e6, slope)
+    return out
+
+
+def measured_costs(jobs: pd.DataFrame, side_voxels: int, voxel_um: float, cells: int, branches: int,
+                   job_start_s: float, other: tuple[pd.DataFrame, int] | None = None) -> StageCosts:
     """The per-voxel and per-cell costs of :mod:`tangle.sem.job_plan` from the jobs of a fanned-out
-    run, each stage's job seconds less ``job_start_s`` per job, divided by the counts that model
-    multiplies them with (its stages at unit costs)."""
-    density = cells / (side_voxels * voxel_um) ** 3
-    unit = StageCosts(1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, density, 0.0, "unit costs")
+    run of ``cells`` cells and ``branches`` kept branches, each stage's job seconds less
+    ``job_start_s`` per job, divided by the counts that model multiplies them with (its stages at
+    unit costs); the merges' memory from :func:`merge_memory` (with ``other``)."""
+    volume = (side_voxels * voxel_um) ** 3
+    density = cells / volume
+    flat = MergeMemory(0.0, 0.0)
+    unit = StageCosts(1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, flat, flat, flat, density, 0.0, 0.0,
+                      "unit costs")
     _, cells_stage, merge, contacts, bonds, _, tables = plan_stages((side_voxels,) * 3, voxel_um, CORE, 1,
                                                                     costs=unit)
 
@@ -141,7 +171,9 @@ def measured_costs(jobs: pd.DataFrame, side_voxels: int, voxel_um: float, cells:
         geometry_ms_per_cell=work(r"sem_geometry_group_\d+") / cells * 1e3,
         block_bytes_per_voxel=rule(r"sem_cells_group_\d+", "peak_mb", "max") / cells_stage.mem_mb,
         geometry_peak_mb=rule(r"sem_geometry_group_\d+", "peak_mb", "max"),
+        **merge_memory(jobs, side_voxels, other),
         cells_per_um3=density,
+        branches_per_um3=branches / volume,
         job_start_s=job_start_s,
         source="benchmarks/results/sem_jobs.md",
     )
@@ -163,6 +195,9 @@ def main():
     ap.add_argument("--stack-from", type=Path, default=None,
                     help="a workflow folder whose results/ hold the stack and bond model of this side "
                          "and voxel size (a previous run's, kept with --keep): copied, not built")
+    ap.add_argument("--memory-from", type=Path, default=None,
+                    help="a kept fanned-out run folder of another side: the merges' memory is the line "
+                         "through its peaks and this benchmark's")
     ap.add_argument("--keep", action="store_true", help="keep the scratch folder (its run0 can be a "
                     "later run's --stack-from)")
     args = ap.parse_args()
@@ -203,8 +238,13 @@ def main():
         lines += [f"'{name}' against the first run: byte-identical tables {len(same)} of {len(TABLES)} "
                   f"({', '.join(same)}); meshes {len(same_meshes)} of {len(meshes)}.", ""]
     cells = len(pd.read_csv(fan["work"] / "results" / "sem" / "cells.csv"))
+    branches = len(pd.read_csv(fan["work"] / "results" / "sem" / "branches.csv"))
     job_start_s, start_source = job_start_seconds(runs)
-    costs = measured_costs(fan["jobs"], args.side_voxels, args.voxel_um, cells, job_start_s)
+    other = None
+    if args.memory_from is not None:
+        other = (job_table(args.memory_from, 0.0),
+                 load_plan(args.memory_from / "results" / "sem" / "blocks" / "plan.json").shape[0])
+    costs = measured_costs(fan["jobs"], args.side_voxels, args.voxel_um, cells, branches, job_start_s, other)
     cubes = {f"{args.side_voxels}^3": (args.side_voxels,) * 3,
              "800^3 (the paper's 4000^3 cube of 50 nm binned 5x)": (800,) * 3,
              "1024^3": (1024,) * 3, "2048^3": (2048,) * 3, "4000^3": (4000,) * 3}
@@ -213,7 +253,9 @@ def main():
     projection = [
         "### Per-block costs for tangle.sem.job_plan (one core per group job)", "",
         f"From the run '{next(n for n, r in runs.items() if r is fan)}'; the start-up of a job "
-        f"({job_start_s:.1f} s) from {start_source}, taken out of the per-voxel costs.", "",
+        f"({job_start_s:.1f} s) from {start_source}, taken out of the per-voxel costs; the merges' "
+        "memory " + (f"through this run's peaks and those of {args.memory_from} ({other[1]}^3)"
+                     if other else "through this run's peaks and the origin (an upper bound)") + ".", "",
         "```", repr(costs), "```", "",
         f"### Projected wall time at {args.voxel_um} um voxels (tangle.sem.job_plan, these costs)", "",
         f"Assumptions: the costs above as that run measured them ({fan['cores']} core(s): group jobs "

@@ -1,11 +1,13 @@
 """Benchmark of the tree entanglement test at matched accuracy: the engine's voxel overlap volumes
-against manifold3d's boolean intersections of the two trees' ball unions, both measured against the
-exact overlap of the balls (line integral, ``tangle.geometry.exact``).
+against manifold3d's boolean intersections of the two trees' ball unions, both measured against a
+reference overlap of the balls (``tangle.geometry.exact``: exact intervals along z on lines
+REFERENCE_SPACING apart, whose error is estimated by doubling the spacing; errors below it are
+the reference's, not the method's).
 
 Run: ``python benchmarks/bench_trees.py [--quick] [--results DIR]``; writes
 benchmarks/results/trees.md. Per instance (Lambda = 4, theta = 90 deg), the engine runs the whole
 drag test (setup included); the peak rise of the overlap (its value at the engine's peak step
-minus its start value) is computed exactly and by manifold3d at increasing sphere resolution
+minus its start value) is computed by the reference and by manifold3d at increasing sphere resolution
 (volume-matched sphere meshes), at those two positions; manifold3d's time for a whole test is its
 measured time per query times the test's query count plus its mesh setup. Times are CPU seconds
 (time.process_time); the load average is recorded at start and end. ``--results`` adds the
@@ -34,7 +36,11 @@ from tangle.trees.pairs import phase_pair
 from tangle.trees.push import PushParams, apart_trajectories
 
 SEED = 20240611
-SEGMENTS = (24, 48)
+SEGMENTS = (8, 12, 16, 24, 48)
+# the reference's line spacing (units; the tree diameter is 2.75): its midpoint rule converges at
+# about first order in the spacing, 6e-4 relative at 0.2 and 1e-4 at 0.05 on the B = 4 instance
+REFERENCE_SPACING = 0.05
+VOXELS = (1.0, 0.5, 0.25, 0.125)
 
 
 def load() -> str:
@@ -73,9 +79,10 @@ def instance_rows(b: int, r: int, drag: DragParams, segments, voxels):
     axis = second.centre_of_mass() - first.centre_of_mass()
     axis /= np.linalg.norm(axis)
     k = int(np.argmax(v - v[0]))
-    exact = [ellipsoid_union_overlap_volume(balls(first, 0.0), balls(second, d[i] * axis), 0.2)
-             for i in (0, k)]
-    rise = exact[1] - exact[0]
+    rise, coarse = (np.diff([ellipsoid_union_overlap_volume(balls(first, 0.0), balls(second, d[i] * axis),
+                                                           spacing) for i in (0, k)])[0]
+                    for spacing in (REFERENCE_SPACING, 2 * REFERENCE_SPACING))
+    reference_error = abs(coarse / rise - 1)  # the halved spacing's change: an upper estimate
     rows = []
     for h in voxels:
         if h == drag.voxel_units:
@@ -86,7 +93,8 @@ def instance_rows(b: int, r: int, drag: DragParams, segments, voxels):
             rise_h = (vh[min(k, len(vh) - 1)] - vh[0]) if len(dh) > k else vh.max() - vh[0]
         rows.append(dict(B=b, replicate=r, method=f"engine h = {h}", steps=len(d),
                          cpu_s_per_test=t_h, peak_rise_rel_error=abs(rise_h / rise - 1),
-                         exact_peak_rise=rise, same_verdict=(rise_h > p.threshold_volume)
+                         reference_peak_rise=rise, reference_error=reference_error,
+                         same_verdict=(rise_h > p.threshold_volume)
                          == (rise > p.threshold_volume)))
     for seg in segments:
         t0 = time.process_time()
@@ -98,7 +106,8 @@ def instance_rows(b: int, r: int, drag: DragParams, segments, voxels):
         rows.append(dict(B=b, replicate=r, method=f"manifold3d {seg} segments", steps=len(d),
                          cpu_s_per_test=setup + per_query * len(d),
                          peak_rise_rel_error=abs((vm[1] - vm[0]) / rise - 1),
-                         exact_peak_rise=rise, same_verdict=(vm[1] - vm[0] > p.threshold_volume)
+                         reference_peak_rise=rise, reference_error=reference_error,
+                         same_verdict=(vm[1] - vm[0] > p.threshold_volume)
                          == (rise > p.threshold_volume)))
     return rows
 
@@ -122,30 +131,35 @@ def workflow_times(results: Path) -> pd.DataFrame:
 
 
 def matched_summary(sub: pd.DataFrame) -> str:
-    """Median error and cost per method, and for each engine setting the cheapest manifold3d
-    resolution whose median error is at most the engine's (the ratio at matched accuracy)."""
+    """Median error and cost per method, and at matched accuracy both ways: for each engine
+    setting the cheapest manifold3d resolution whose median error is at most the engine's, and
+    for each manifold3d resolution the cheapest engine voxel at most as wrong."""
     med = sub.groupby("method")[["peak_rise_rel_error", "cpu_s_per_test"]].median()
     lines = [med.to_markdown(floatfmt=".3g"), ""]
-    man = med.loc[[m for m in med.index if m.startswith("manifold")]]
-    for name in (m for m in med.index if m.startswith("engine")):
-        eng = med.loc[name]
-        ok = man[man["peak_rise_rel_error"] <= eng["peak_rise_rel_error"]]
-        if len(ok) == 0:
-            lines.append(f"- {name}: no manifold3d resolution tried is as inaccurate; none to "
-                         "match.")
-            continue
-        pick = ok["cpu_s_per_test"].idxmin()
-        fair = ("" if man.loc[pick, "peak_rise_rel_error"] >= 0.5 * eng["peak_rise_rel_error"]
-                else "; manifold3d is much more accurate here, so the ratio favours the engine")
-        lines.append(f"- {name} (error {eng['peak_rise_rel_error']:.2e}): cheapest manifold3d at "
-                     f"most as wrong is {pick} (error {man.loc[pick, 'peak_rise_rel_error']:.2e});"
-                     f" ratio {man.loc[pick, 'cpu_s_per_test'] / eng['cpu_s_per_test']:.3g}x{fair}.")
+    engine = med.loc[[m for m in med.index if m.startswith("engine")]]
+    manifold = med.loc[[m for m in med.index if m.startswith("manifold")]]
+    for own, peers, peer_name in ((engine, manifold, "manifold3d"), (manifold, engine, "engine")):
+        for name, row in own.iterrows():
+            ok = peers[peers["peak_rise_rel_error"] <= row["peak_rise_rel_error"]]
+            if len(ok) == 0:
+                lines.append(f"- {name} (error {row['peak_rise_rel_error']:.2e}): no {peer_name} "
+                             "setting tried is as accurate.")
+                continue
+            pick = ok["cpu_s_per_test"].idxmin()
+            far = ("" if peers.loc[pick, "peak_rise_rel_error"] >= 0.5 * row["peak_rise_rel_error"]
+                   else f" ({peer_name} more than twice as accurate here)")
+            engine_s = row["cpu_s_per_test"] if own is engine else peers.loc[pick, "cpu_s_per_test"]
+            manifold_s = peers.loc[pick, "cpu_s_per_test"] if own is engine else row["cpu_s_per_test"]
+            lines.append(f"- {name} (error {row['peak_rise_rel_error']:.2e}): cheapest {peer_name} "
+                         f"at most as wrong is {pick} (error {peers.loc[pick, 'peak_rise_rel_error']:.2e});"
+                         f" manifold3d / engine CPU time {manifold_s / engine_s:.3g}x{far}.")
     return "\n".join(lines)
 
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--quick", action="store_true", help="one instance, two resolutions (< 5 min)")
+    ap.add_argument("--quick", action="store_true", help="one instance, four sphere "
+                    "resolutions (< 5 min)")
     ap.add_argument("--replicates", type=int, default=2)
     ap.add_argument("--results", type=Path, default=None,
                     help="a finished workflow run folder's results/ to sum Figure 3 job times")
@@ -154,9 +168,9 @@ def main():
     drag = DragParams()
     warm = phase_pair(replace(GrowthParams(), n_branchings=3), SEED, 99)
     engine_test(*warm, drag, 1e9)  # compile the kernels outside the timings
-    segs = SEGMENTS[:1] if args.quick else SEGMENTS
+    segs = SEGMENTS[:4] if args.quick else SEGMENTS
     reps = 1 if args.quick else args.replicates
-    voxels = (1.0, 0.5) if args.quick else (1.0, 0.5, 0.25)
+    voxels = VOXELS
     rows = [row for b in ((4,) if args.quick else (4, 5)) for r in range(reps)
             for row in instance_rows(b, r, drag, segs, voxels)]
     sub = pd.DataFrame(rows)
@@ -164,10 +178,12 @@ def main():
     lines = ["# Tree experiments: speed at matched accuracy", "",
              f"Mode: {'quick' if args.quick else 'full'}; machine: {os.cpu_count()} cores; "
              f"load average (1/5/15 min) at start {start}.", "",
-             "## Entanglement drag test: engine vs manifold3d, errors against the exact balls", "",
+             "## Entanglement drag test: engine vs manifold3d, errors against the balls' overlap", "",
              f"Lambda = 4, theta = 90 deg; drag step {drag.step_units} units, engine voxel "
              f"{drag.voxel_units} units, estimator {drag.estimator}. Error: relative error of the "
-             "peak rise of the overlap (the entanglement statistic).", "",
+             "peak rise of the overlap (the entanglement statistic), against the reference "
+             f"(lines {REFERENCE_SPACING} units apart; its own error, estimated from twice the "
+             f"spacing, at most {sub['reference_error'].max():.1e}).", "",
              sub.to_markdown(index=False, floatfmt=".4g"), "", matched_summary(sub), "",
              "## Push and jiggle", "",
              f"One pair (Lambda = 4, theta = 45 deg, B = 4), 25 cycles x 25 kicks, engine: "

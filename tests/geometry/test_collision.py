@@ -236,3 +236,33 @@ def test_threaded_batches_equal_single_calls():
     hits = kc.collides_many(rots, ts, coll)
     assert np.array_equal(hits, [kc.collides(r, t, coll) for r, t in zip(rots, ts, strict=True)])
     assert 0 < hits.sum() < len(hits)
+
+
+def test_the_witness_orders_the_work_never_the_verdict():
+    """After a colliding pose the witness is a sample inside the static sphere or within the gap of
+    it (checked with the exact distance in plain Python); any witness, a stale one, none, or an index out of
+    range, gives every pose the verdict of a fresh search."""
+    from tangle.geometry.queries import collision_arguments
+
+    centre, radius = np.zeros(3), 2.0
+    f = StaticField.from_bodies([Body.from_spheres([centre], radius, H)])
+    coll = collision_arguments(Body.from_spheres([[0.0, 0.0, 0.0]], 1.0, H), f)
+    rng = np.random.default_rng(8)
+    poses = [Pose.from_axis_angle(rng.normal(size=3), rng.uniform(0, 90),
+                                  rng.normal(size=3) / np.sqrt(3) * rng.uniform(2.6, 3.3))
+             for _ in range(120)]
+    witness = coll.samples.witness
+    fresh = []
+    for p in poses:
+        witness[0] = -1
+        hit = kc.collides(p.matrix, p.translation, coll)
+        fresh.append(hit)
+        if hit and witness[0] >= 0:
+            x = p.matrix @ coll.samples.points[witness[0]] + p.translation
+            assert np.linalg.norm(x - centre) - radius < GAP
+    assert 10 < sum(fresh) < 110
+    n = len(coll.samples.points)
+    for start in (-1, 0, n // 2, n - 1, n, 10**9):
+        witness[0] = start
+        got = [kc.collides(p.matrix, p.translation, coll) for p in poses]  # the witness carried along
+        assert got == fresh

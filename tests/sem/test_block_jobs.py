@@ -211,6 +211,14 @@ def test_the_job_plan_adds_its_stages_and_divides_the_fanned_out_ones_by_the_cor
     assert projected_wall_seconds(many, 10) == pytest.approx(merges + 9 * start + 3 * fanned_work / 27)
     with pytest.raises(ValueError, match="block_jobs=0"):
         plan_stages(shape, 0.25, 192, 0)
+    # the merges' memory grows with the stack; the last merge's also with the dense penetration
+    # matrix of its branches (19 GB of a 4000^3 stack at 0.25 um)
+    cube = plan_stages((4000,) * 3, 0.25, 192, 64)
+    voxels, branches = 4000.0**3, 1000.0**3 * MEASURED.branches_per_um3
+    assert cube[2].mem_mb == pytest.approx(MEASURED.cells_merge_mem.mb(voxels))
+    assert cube[4].mem_mb == pytest.approx(MEASURED.bonds_mem.mb(voxels))
+    assert cube[6].mem_mb == pytest.approx(MEASURED.tables_mem.mb(voxels) + branches**2 / 1e6)
+    assert MEASURED.bonds_mem.mb(2 * voxels) > MEASURED.bonds_mem.mb(voxels) > MEASURED.bonds_mem.base_mb
 
 
 def test_group_job_resources_come_from_exactly_one_stage_of_the_plan(stack, tmp_path):

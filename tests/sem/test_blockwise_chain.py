@@ -8,6 +8,8 @@ import networkx as nx
 import numpy as np
 import pandas as pd
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy import ndimage
 
 from tangle.geometry.hull import penetrates
@@ -21,6 +23,7 @@ from tangle.sem.branches import (
     branch_geometries_from_crops,
     branch_table,
     coordination,
+    overlapping_boxes,
     penetration_matrix,
 )
 from tangle.sem.chain import ChainParams, SegmentationRecord, calibrate
@@ -150,6 +153,23 @@ def test_penetration_matrix_pruning_is_exact(in_memory):
     )
     assert brute.any()
     np.testing.assert_array_equal(penetration_matrix(geoms, 0.25), brute)
+
+
+_BOX = st.tuples(*[st.integers(-20, 20)] * 3, *[st.integers(0, 30)] * 3)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(_BOX, max_size=40), st.sampled_from([1.0, 0.1, 1e3]))
+def test_overlapping_boxes_equal_all_pairs(boxes, scale):
+    """The k-d tree's pairs are exactly the closed boxes that overlap, tested against every pair:
+    integer corners make touching faces, empty boxes and boxes inside others common, and boxes of
+    very different sizes meet."""
+    b = np.array(boxes, dtype=np.float64).reshape(-1, 6) * scale
+    lo, hi = b[:, :3], b[:, :3] + b[:, 3:]
+    want = [(i, j) for i in range(len(b)) for j in range(i + 1, len(b))
+            if np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]))]
+    got = overlapping_boxes(lo, hi)
+    assert got.shape == (len(want), 2) and [tuple(p) for p in got] == want
 
 
 def test_optimal_bonds_equal_networkx_maximum_branching():

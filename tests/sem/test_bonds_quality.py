@@ -27,6 +27,30 @@ def test_logistic_recovers_known_coefficients():
     np.testing.assert_allclose(m.log_odds(table), t, atol=0.25)
 
 
+def test_logistic_log_odds_have_the_same_bits_on_any_blas_thread_count():
+    """Bond weights must not depend on the job's threads (a one-job and a fanned-out run gave one
+    bond weight a different last bit at 1024^3 through BLAS's threaded matrix product): the log
+    odds are row sums in feature order, as a plain-Python twin adds them, whatever the threads."""
+    from threadpoolctl import threadpool_limits
+
+    rng = np.random.default_rng(7)
+    names = tuple(f"f{j}" for j in range(5))
+    table = pd.DataFrame(rng.normal(size=(300_001, 5)) * 10.0 ** rng.integers(-3, 4, 5), columns=names)
+    m = Logistic(names, tuple(rng.normal(size=5)), tuple(rng.uniform(0.5, 2, 5)), tuple(rng.normal(size=5)),
+                 0.3)
+    got = {}
+    for n in (1, 2):
+        with threadpool_limits(limits=n):
+            got[n] = m.log_odds(table)
+    np.testing.assert_array_equal(got[1], got[2])
+    x = table.to_numpy()
+    for i in [*rng.integers(0, len(x), 200), *range(len(x) - 50, len(x))]:
+        twin = 0.0
+        for j in range(5):
+            twin += (x[i, j] - m.mean[j]) / m.scale[j] * m.coef[j]
+        assert got[1][i] == twin + m.intercept
+
+
 def test_logistic_rejects_one_class():
     table = pd.DataFrame({"f": [0.0, 1.0]})
     with pytest.raises(ValueError, match="both classes"):

@@ -1,5 +1,7 @@
 """Branch surfaces, hull penetration and coordination; the chain end to end on toy stacks."""
 
+import pickle
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -15,9 +17,11 @@ from tangle.sem.analysis import (
 )
 from tangle.sem.bonds import branches
 from tangle.sem.branches import (
+    CACHED_MESH_PROPERTIES,
     BranchGeometryParams,
     branch_geometries,
     branch_table,
+    cache_mesh_properties,
     coordination,
     surface,
     write_meshes,
@@ -103,6 +107,24 @@ def test_meshes_are_written_in_xyz_order(tmp_path):
     # the engine reads the PLY as a rigid body of the same volume
     body = Body.from_mesh(paths[1], spacing=0.5)
     assert body.solid.volume == pytest.approx(mesh.volume, rel=0.1)
+
+
+def test_cached_mesh_properties_travel_in_small_pickles_and_are_not_recomputed():
+    """The group jobs' pickled geometries carry the table's surface properties and the hull, not
+    trimesh's intermediates: read back, the properties equal a fresh mesh's without recomputing
+    (the cache gains no entry), and a pickle is under twice its bare vertices, faces and hull."""
+    geoms = branch_geometries(_u_and_bar(), np.array([3, 3, 3]), (0.5, 0.5, 1.0),
+                              BranchGeometryParams(remesh_um=0.5, min_branch_cells=1))
+    cache_mesh_properties(geoms)
+    for g in geoms:
+        back = pickle.loads(pickle.dumps(g))
+        fresh = trimesh.Trimesh(np.asarray(g.mesh.vertices), np.asarray(g.mesh.faces), process=False)
+        assert back.mesh.volume == fresh.volume and back.mesh.area == fresh.area
+        assert back.mesh.is_watertight == fresh.is_watertight
+        np.testing.assert_array_equal(back.mesh.convex_hull.vertices, fresh.convex_hull.vertices)
+        assert set(back.mesh._cache.cache) <= set(CACHED_MESH_PROPERTIES)
+        bare = pickle.dumps((np.asarray(g.mesh.vertices), np.asarray(g.mesh.faces), g.hull))
+        assert len(pickle.dumps(g)) < 2 * len(bare)
 
 
 def test_chain_beats_trivial_partitions(toy_stack, toy_training):

@@ -37,6 +37,7 @@ SEM_BRANCHES_INPUT = (
         "labels": "results/sem/labels.zarr",
         "chain": "results/sem/blocks/chain.pkl",
         "geometry": expand("results/sem/blocks/geometry_{group}.pkl", group=SEM_GROUPS),
+        "plan": "results/sem/blocks/plan.json",  # for the job's resources
     }
     if SEM_FANS_OUT
     else {
@@ -129,8 +130,13 @@ rule sem_cells:
         benchmark_path("sem_cells")
     threads: 2
     resources:
-        mem_mb=8000,
-        runtime=60,
+        # fanned out, the merge's from the job plan; in one job, the whole chain of cells
+        mem_mb=(
+            group_job_resource("cells: merge", "mem_mb", SEM_GROUPS.stop) if SEM_FANS_OUT else 8000
+        ),
+        runtime=(
+            group_job_resource("cells: merge", "runtime", SEM_GROUPS.stop) if SEM_FANS_OUT else 60
+        ),
     params:
         **step_params("sem", "cells"),
     message:
@@ -156,8 +162,9 @@ rule sem_branches:
         benchmark_path("sem_branches")
     threads: 2
     resources:
-        mem_mb=8000,
-        runtime=60,
+        # fanned out, the last merge's from the job plan; in one job, contacts to coordination
+        mem_mb=group_job_resource("tables", "mem_mb", SEM_GROUPS.stop) if SEM_FANS_OUT else 8000,
+        runtime=group_job_resource("tables", "runtime", SEM_GROUPS.stop) if SEM_FANS_OUT else 60,
     params:
         **step_params("sem", "branches"),
     message:

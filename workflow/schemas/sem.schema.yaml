@@ -404,8 +404,9 @@ properties:
       shapes and contacts, branch geometry) runs as that many group jobs (rules sem_cells_group,
       sem_contacts_group, sem_geometry_group, each followed by one merge: sem_cells, sem_bonds,
       sem_branches), in parallel on local cores or as Slurm jobs; the results are bit-identical
-      for any number of jobs (tested on small stacks; at 1024^3 one of 56800 bond weights
-      differed in its last bit). Target sem_plan prints the jobs, memory and projected time of
+      for any number of jobs and threads (tested on small stacks; at 1024^3 one of 56800 bond
+      weights once differed in its last bit with the threads of the job that scores the bonds,
+      through BLAS; the scores are now plain row sums). Target sem_plan prints the jobs, memory and projected time of
       every stage. Each group job pays its start-up (about 3 to 10 s), so more jobs than cores
       pay off only when a group holds many blocks (at 512^3, 27 blocks: 4 jobs on 2 cores 0.65x
       of one job, 8 jobs 0.77x, benchmarks/results/sem_jobs.md).

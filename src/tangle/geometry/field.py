@@ -267,7 +267,7 @@ def sample_arrays(points: np.ndarray, spacing: np.ndarray) -> _kc.SampleArrays:
     if len(points) == 0:
         raise ValueError("a moving body needs at least one surface sample")
     pts, (b, c, s), ((bc, br), (cc, cr), (sc, sr)) = _grouped(points, spacing)
-    return _kc.SampleArrays(pts, b, bc, br, c, cc, cr, s, sc, sr)
+    return _kc.SampleArrays(pts, b, bc, br, c, cc, cr, s, sc, sr, np.full(1, -1, dtype=np.int64))
 
 
 def reference_points(solid: VoxelSolid) -> np.ndarray:

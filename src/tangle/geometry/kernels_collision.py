@@ -16,7 +16,10 @@ Bundles (NamedTuples, built in :mod:`tangle.geometry.field`):
   no cull drops it.
   ``near[T]`` is the distance from brick T's centre to the nearest listed brick's centre.
 * :class:`SampleArrays` (moving): surface samples (body frame) grouped into bricks, chunks and
-  super-chunks with bounding balls.
+  super-chunks with bounding balls, and the witness: the sample that hit in the last colliding
+  pose, tried first (a pose near the last one usually hits at the same place, as in a Monte Carlo
+  walk's rejected moves). It orders the work, never the verdict: a hit is a hit whichever sample
+  finds it, and a sample found is one the full traversal would not cull.
 * :class:`CollisionArrays`: both, plus the containment references (one point per connected
   component, deepest voxel) and the two bodies' node fields (:class:`FieldArrays`).
 
@@ -73,6 +76,7 @@ class SampleArrays(NamedTuple):
     super_start: np.ndarray
     super_centre: np.ndarray
     super_radius: np.ndarray
+    witness: np.ndarray   # (1,) int64: the sample that hit last, tried first (-1: none yet)
 
 
 class CollisionArrays(NamedTuple):
@@ -273,11 +277,17 @@ def sample_hits(surface, x):
 
 @njit(cache=True)
 def surface_hit(rot, t, samples, surface):
-    """True if a posed surface sample lies within ``surface.gap`` of the static surface. Groups
-    are culled by :func:`_far_from_surface` (super-chunks, chunks) and by the lower bound at their
-    centre (one-voxel cells); one loop nest, so no bundle is passed per group."""
+    """True if a posed surface sample lies within ``surface.gap`` of the static surface: the
+    witness first, then every group, culled by :func:`_far_from_surface` (super-chunks, chunks)
+    and by the lower bound at their centre (one-voxel cells); one loop nest, so no bundle is
+    passed per group. A hit becomes the witness."""
     gap = surface.gap
     x = np.empty(3)
+    w = samples.witness[0]
+    if 0 <= w < samples.points.shape[0]:
+        x[0], x[1], x[2] = xf(rot, t, samples.points[w])
+        if sample_hits(surface, x):
+            return True
     for g in range(samples.super_centre.shape[0]):
         w0, w1, w2 = xf(rot, t, samples.super_centre[g])
         if _far_from_surface(surface, w0, w1, w2, samples.super_radius[g]):
@@ -298,6 +308,7 @@ def surface_hit(rot, t, samples, surface):
                         continue
                     for q in range(surface.prim_start[brick], surface.prim_start[brick + 1]):
                         if within(surface, surface.prim_index[q], x, gap):
+                            samples.witness[0] = p
                             return True
     return False
 

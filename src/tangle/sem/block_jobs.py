@@ -19,7 +19,8 @@ Every merge adds the groups' parts in block order, exactly as the one-process pa
 (:func:`~tangle.sem.blocks.segment_blockwise`,
 :func:`~tangle.sem.blockwise_chain.chain_from_label_store`) adds its blocks, so labels, shapes,
 contacts, bonds, branches and geometry are bit-identical for any number of groups (tested on
-small stacks; in a 1024^3 run one of 56800 bond weights differed in its last bit). A group file
+small stacks; in a 1024^3 run one of 56800 bond weights differed in its last bit, from BLAS's
+thread count in the bond scores, since computed as plain row sums). A group file
 is written atomically (a cell group's Zarr is marked complete last), and a merge refuses a set of
 groups that misses or repeats a block, or a group left incomplete.
 """

@@ -46,7 +46,8 @@ class Logistic:
         return (_columns(table, self.features) - self.mean) / self.scale
 
     def log_odds(self, table: pd.DataFrame) -> np.ndarray:
-        return self.design(table) @ np.asarray(self.coef) + self.intercept
+        # row sums, not a BLAS matrix product: its last rows' bits depend on the BLAS thread count
+        return (self.design(table) * np.asarray(self.coef)).sum(axis=1) + self.intercept
 
     @classmethod
     def fit(cls, table: pd.DataFrame, truth, features: tuple[str, ...], l2: float = 1.0) -> Logistic:

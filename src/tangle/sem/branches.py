@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 import trimesh
 from scipy import ndimage
+from scipy.spatial import cKDTree
 from skimage.measure import marching_cubes
 
 from tangle.geometry.alpha import alpha_shape
@@ -186,11 +187,42 @@ def branch_geometries_from_crops(
     return out
 
 
+def overlapping_boxes(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Pairs of closed axis-aligned boxes that overlap, found through a k-d tree of their centres
+    (two boxes overlap only if their centres are at most the sum of their half-diagonals apart,
+    at most twice the larger one: each pair is sought from its larger box), so the cost grows
+    with the pairs, not with the square of the boxes.
+
+    Parameters
+    ----------
+    lo, hi : ndarray, shape (n, 3)
+        The boxes' low and high corners.
+
+    Returns
+    -------
+    ndarray of int64, shape (k, 2)
+        The pairs (i, j), i < j, in lexicographic order.
+    """
+    lo, hi = np.asarray(lo, dtype=np.float64), np.asarray(hi, dtype=np.float64)
+    if len(lo) < 2:
+        return np.empty((0, 2), dtype=np.int64)
+    centre = (lo + hi) / 2
+    half = np.linalg.norm(hi - lo, axis=1) / 2
+    reach = 2 * half * (1 + 1e-9) + 1e-9 * (1 + np.abs(centre).max())  # rounding kept inside
+    found = cKDTree(centre).query_ball_point(centre, reach)
+    i = np.repeat(np.arange(len(lo)), [len(f) for f in found])
+    j = np.concatenate([np.asarray(f, dtype=np.int64) for f in found])
+    keep = (i != j) & (half[j] <= half[i])
+    i, j = i[keep], j[keep]
+    keep = np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]), axis=1)
+    return np.unique(np.sort(np.stack([i[keep], j[keep]], axis=1), axis=1), axis=0)
+
+
 def penetration_matrix(geoms: list[BranchGeometry], tol_um: float) -> np.ndarray:
     """Which branch's surface enters which other branch's convex hull.
 
-    A solid enters a convex set only if its surface does; pairs whose bounding boxes are apart
-    are skipped (no point of i can then be inside the hull of j).
+    A solid enters a convex set only if its surface does; only pairs whose bounding boxes overlap
+    are tested (:func:`overlapping_boxes`: no point of i can be inside the hull of j otherwise).
 
     Parameters
     ----------
@@ -209,11 +241,9 @@ def penetration_matrix(geoms: list[BranchGeometry], tol_um: float) -> np.ndarray
     p = np.zeros((n, n), dtype=bool)
     lo = np.array([np.asarray(g.mesh.vertices).min(axis=0) for g in geoms]).reshape(n, 3)
     hi = np.array([np.asarray(g.mesh.vertices).max(axis=0) for g in geoms]).reshape(n, 3)
-    near = np.all((lo[:, None, :] <= hi[None, :, :]) & (lo[None, :, :] <= hi[:, None, :]), axis=2)
-    for i in range(n):
-        pts = np.asarray(geoms[i].mesh.vertices)
-        for j in np.flatnonzero(near[i]):
-            p[i, j] = i != j and penetrates(pts, geoms[j].hull, tol_um)
+    for a, b in overlapping_boxes(lo, hi):
+        p[a, b] = penetrates(np.asarray(geoms[a].mesh.vertices), geoms[b].hull, tol_um)
+        p[b, a] = penetrates(np.asarray(geoms[b].mesh.vertices), geoms[a].hull, tol_um)
     return p
 
 
@@ -285,12 +315,23 @@ def mesh_name(branch: int) -> str:
     return f"branch_{int(branch):04d}.ply"
 
 
+# the trimesh cache entries of the properties cache_mesh_properties computes (volume is kept as
+# "mass_properties")
+CACHED_MESH_PROPERTIES = ("mass_properties", "area", "is_watertight", "convex_hull")
+
+
 def cache_mesh_properties(geoms: list[BranchGeometry]) -> None:
     """Compute the surface properties :func:`branch_table` and :func:`write_meshes` read (volume,
     area, watertightness, convex hull) into each mesh's trimesh cache, which travels with the
-    mesh when it is pickled: the group jobs of the fanned-out chain pay for them, not the merge."""
+    mesh when it is pickled: the group jobs of the fanned-out chain pay for them, not the merge.
+    The intermediates trimesh caches on the way (triangles, edges, face areas: six times the
+    vertices and faces) are dropped, so the pickles and the merge's memory stay near the meshes'
+    own size."""
     for g in geoms:
         _ = (g.mesh.volume, g.mesh.area, g.mesh.is_watertight, g.mesh.convex_hull)
+        cache = g.mesh._cache  # trimesh's property cache; it has no public handle
+        for key in [k for k in cache.cache if k not in CACHED_MESH_PROPERTIES]:
+            cache.delete(key)
 
 
 def write_meshes(geoms: list[BranchGeometry], folder: str | Path) -> list[Path]:

@@ -28,6 +28,20 @@ from tangle.sem.blocks import block_count
 
 
 @dataclass(frozen=True)
+class MergeMemory:
+    """Peak memory of a merge job, a straight line in the stack's voxels (at the measurement's
+    voxel size, so also in its cells): ``base_mb`` (the process, imports, block buffers) plus
+    ``bytes_per_voxel``, fitted through two measured stack sizes."""
+
+    base_mb: float
+    bytes_per_voxel: float
+
+    def mb(self, voxels: float) -> float:
+        """The peak (MB) for a stack of ``voxels`` voxels."""
+        return self.base_mb + self.bytes_per_voxel * voxels / 1e6
+
+
+@dataclass(frozen=True)
 class StageCosts:
     """Measured costs of one core per group job: seconds of the block plan (``plan_s``: preflight,
     drift gains, look and thresholds; taken as fixed, since its sample blocks are; only the drift gains read
@@ -36,8 +50,9 @@ class StageCosts:
     block with its halo for ``cells``, of a block core for ``contacts``, of the stack for the
     merges: ``cells_merge``, ``bonds`` and ``tables``), milliseconds per cell for the
     branch ``geometry``, peak bytes per voxel of a block with its halo, the peak of a geometry job,
-    the cell density (cells per um^3) of the measurement stack, the start-up every job pays
-    (``job_start_s``, seconds; not in the per-voxel costs), and where the numbers come from."""
+    the three merges' peaks (:class:`MergeMemory`), the cell and kept-branch densities
+    (per um^3) of the measurement stack, the start-up every job pays (``job_start_s``, seconds;
+    not in the per-voxel costs), and where the numbers come from."""
 
     plan_s: float
     cells_ns: float
@@ -48,7 +63,11 @@ class StageCosts:
     geometry_ms_per_cell: float
     block_bytes_per_voxel: float
     geometry_peak_mb: float
+    cells_merge_mem: MergeMemory
+    bonds_mem: MergeMemory
+    tables_mem: MergeMemory
     cells_per_um3: float
+    branches_per_um3: float
     job_start_s: float
     source: str
 
@@ -69,7 +88,11 @@ MEASURED = StageCosts(
     geometry_ms_per_cell=17.03,
     block_bytes_per_voxel=59.5,
     geometry_peak_mb=2466.8,
+    cells_merge_mem=MergeMemory(0.0, 766.73e6 / 1024**3),
+    bonds_mem=MergeMemory(0.0, 823.10e6 / 1024**3),
+    tables_mem=MergeMemory(0.0, 6018.77e6 / 1024**3),
     cells_per_um3=61675 / 256.0**3,
+    branches_per_um3=2336 / 256.0**3,
     job_start_s=5.2,
     source="benchmarks/results/sem_jobs.md",
 )
@@ -100,6 +123,8 @@ def plan_stages(shape, voxel_um: float, core_voxels: int, block_jobs: int, halo_
     voxels = float(np.prod(shape, dtype=np.float64))
     cells = voxels * voxel_um**3 * costs.cells_per_um3
     block_mb = with_halo * costs.block_bytes_per_voxel / 1e6
+    branches = voxels * voxel_um**3 * costs.branches_per_um3
+    penetration_mb = branches**2 / 1e6  # the dense penetration matrix (bool): not in the merge's line
 
     def stage(name, n_jobs, work_s, mem_mb):
         return StagePlan(name, n_jobs, costs.job_start_s + work_s, mem_mb)
@@ -107,13 +132,16 @@ def plan_stages(shape, voxel_um: float, core_voxels: int, block_jobs: int, halo_
     return [
         stage("cells: block plan", 1, costs.plan_s, block_mb),
         stage("cells: block groups", jobs, per_job * with_halo * costs.cells_ns * 1e-9, block_mb),
-        stage("cells: merge and per-cell table", 1, voxels * costs.cells_merge_ns * 1e-9, block_mb),
+        stage("cells: merge and per-cell table", 1, voxels * costs.cells_merge_ns * 1e-9,
+              costs.cells_merge_mem.mb(voxels)),
         stage("shapes and contacts: block groups", jobs,
               per_job * float(core_voxels) ** 3 * costs.contacts_ns * 1e-9, block_mb),
-        stage("bud-scar rings, bonds, branches", 1, voxels * costs.bonds_ns * 1e-9, block_mb),
+        stage("bud-scar rings, bonds, branches", 1, voxels * costs.bonds_ns * 1e-9,
+              costs.bonds_mem.mb(voxels)),
         stage("branch geometry: branch groups", block_jobs,
               cells / block_jobs * costs.geometry_ms_per_cell * 1e-3, costs.geometry_peak_mb),
-        stage("tables, meshes, coordination", 1, voxels * costs.tables_ns * 1e-9, costs.geometry_peak_mb),
+        stage("tables, meshes, coordination", 1, voxels * costs.tables_ns * 1e-9,
+              costs.tables_mem.mb(voxels) + penetration_mb),
     ]
 
 
