@@ -73,24 +73,28 @@ class StageCosts:
 
 
 # benchmarks/results/sem_jobs.md: `bench_sem_jobs.py --side-voxels 1024 --runs 1:1,4:2` on an idle
-# two-core machine (a synthetic 1024^3 stack of 0.25 um voxels, 61675 cells, blocks of 192^3), from
-# the Snakemake benchmark files of its four-job run on two cores: two group jobs at a time (each
-# about 7% slower than alone), the merges on two threads; less the start-up per job, which comes
-# from the eight- against the one-job run on one core at 512^3 (602.3 against 467.0 job seconds,
-# 26 jobs more).
+# two-core machine (a synthetic 1024^3 stack of 0.25 um voxels, 61675 cells, 2336 kept branches,
+# blocks of 192^3), from the Snakemake benchmark files of its four-job run on two cores: two group
+# jobs at a time (each about 7% slower than alone), the merges on two threads; less the start-up per
+# job, which comes from the eight- against the one-job run on one core at 512^3 (602.3 against 467.0
+# job seconds, 26 jobs more). The bonds, branch geometry and last merge (their seconds, the
+# geometry peak) from the same run's sem_bonds, sem_geometry_group and sem_branches rerun with the
+# geometry pickles without trimesh's intermediates (3205c27; sem_jobs.md, "Since the timed run");
+# the merges' memory lines through those peaks and a four-job 512^3 run's (the cells merge's peak
+# does not grow: 781 MB at 512^3, 767 MB at 1024^3).
 MEASURED = StageCosts(
     plan_s=30.2,
     cells_ns=445.2,
     contacts_ns=324.1,
     cells_merge_ns=41.3,
-    bonds_ns=30.0,
-    tables_ns=31.2,
-    geometry_ms_per_cell=17.03,
+    bonds_ns=28.5,
+    tables_ns=17.2,
+    geometry_ms_per_cell=14.81,
     block_bytes_per_voxel=59.5,
-    geometry_peak_mb=2466.8,
-    cells_merge_mem=MergeMemory(0.0, 766.73e6 / 1024**3),
-    bonds_mem=MergeMemory(0.0, 823.10e6 / 1024**3),
-    tables_mem=MergeMemory(0.0, 6018.77e6 / 1024**3),
+    geometry_peak_mb=1666.8,
+    cells_merge_mem=MergeMemory(781.1, 0.0),
+    bonds_mem=MergeMemory(518.0, 0.272),
+    tables_mem=MergeMemory(311.6, 0.920),
     cells_per_um3=61675 / 256.0**3,
     branches_per_um3=2336 / 256.0**3,
     job_start_s=5.2,

@@ -607,8 +607,10 @@ def plan_report(cfg: SemConfig, shape, voxel_um: float) -> str:
     lines = [f"# Plan of the blockwise SEM chain: {'x'.join(map(str, shape))} voxels of {voxel_um:g} um, "
              f"blocks of {cfg.block_voxels}^3, {cfg.block_jobs} jobs per stage", "",
              f"Per-voxel and per-cell costs measured with one core per group job ({MEASURED.source}), "
-             f"a start-up of {MEASURED.job_start_s:.0f} s per job; a job's resources in the workflow are "
-             "twice these plus 1 GB and 10 minutes.", "",
+             f"a start-up of {MEASURED.job_start_s:.0f} s per job; the merges' memory a line in the "
+             "stack's voxels through two measured sizes, the last merge's plus its dense penetration "
+             "matrix (a byte per pair of branches); a job's resources in the workflow are twice these "
+             "plus 1 GB and 10 minutes.", "",
              "| stage | jobs | seconds per job | peak MB per job |", "| --- | --- | --- | --- |"]
     lines += [f"| {s.stage} | {s.jobs} | {s.seconds_per_job:.0f} | {s.mem_mb:.0f} |" for s in stages]
     walls = [(c, projected_wall_seconds(plan_stages(shape, voxel_um, cfg.block_voxels, c), c))
