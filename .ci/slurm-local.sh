@@ -16,7 +16,8 @@
 #   SLURMTEST_CONFIG=$'sem:\n  block_jobs: 4\n  max_in_memory_voxels: 0\n' .ci/slurm-local.sh run sem_branches
 # SLURMTEST_STACK_FROM, a workflow folder of an earlier run of the same config (e.g. a run folder
 # kept by `benchmarks/bench_sem_jobs.py --keep`), lends its synthetic stack and bond model (copied
-# with their times, so Snakemake takes them as built); SLURMTEST_TIMEOUT (seconds, default 3600)
+# with their times, and Snakemake's code trigger left out, so Snakemake takes them as built);
+# SLURMTEST_TIMEOUT (seconds, default 3600)
 # bounds the run. The account and partition come from the command line, so
 # the tracked profile stays untouched. Findings behind the choices (slurm.conf at
 # /etc/slurm/slurm.conf, slurmdbd needed by the plugin's defaults, SIGINT to stop snakemake):

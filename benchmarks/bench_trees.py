@@ -79,10 +79,15 @@ def instance_rows(b: int, r: int, drag: DragParams, segments, voxels):
     axis = second.centre_of_mass() - first.centre_of_mass()
     axis /= np.linalg.norm(axis)
     k = int(np.argmax(v - v[0]))
-    rise, coarse = (np.diff([ellipsoid_union_overlap_volume(balls(first, 0.0), balls(second, d[i] * axis),
-                                                           spacing) for i in (0, k)])[0]
-                    for spacing in (REFERENCE_SPACING, 2 * REFERENCE_SPACING))
-    reference_error = abs(coarse / rise - 1)  # the halved spacing's change: an upper estimate
+
+    def reference_rise(spacing):
+        """The reference's overlap at the peak step minus its overlap at the start."""
+        start, peak = (ellipsoid_union_overlap_volume(balls(first, 0.0), balls(second, d[i] * axis), spacing)
+                       for i in (0, k))
+        return peak - start
+
+    rise = reference_rise(REFERENCE_SPACING)
+    reference_error = abs(reference_rise(2 * REFERENCE_SPACING) / rise - 1)  # an upper estimate
     rows = []
     for h in voxels:
         if h == drag.voxel_units:
