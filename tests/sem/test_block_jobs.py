@@ -7,6 +7,7 @@ import itertools
 import math
 from pathlib import Path
 
+import numba
 import numpy as np
 import pandas as pd
 import pytest
@@ -16,6 +17,7 @@ from hypothesis import strategies as st
 
 from tangle.sem.analysis import analyse_labels, find_cells, with_coordination
 from tangle.sem.block_jobs import (
+    SEGMENTATION_COST_EXPONENT,
     block_group,
     chain_from_groups,
     geometry_share,
@@ -31,10 +33,18 @@ from tangle.sem.block_jobs import (
     write_contact_group,
     write_geometry_group,
 )
-from tangle.sem.blocks import OwnedCells, block_count, core_blocks, plan_blocks, with_halo, write_owned
+from tangle.sem.blocks import (
+    OwnedCells,
+    block_count,
+    core_blocks,
+    plan_blocks,
+    stack_gains,
+    with_halo,
+    write_owned,
+)
 from tangle.sem.branches import BranchGeometryParams, kept_branches
 from tangle.sem.chain import ChainParams, SegmentationRecord, calibrate
-from tangle.sem.segment import SegmentParams
+from tangle.sem.segment import SegmentParams, slice_gains
 from tangle.sem.stack_io import create_zarr, read_stack
 
 GEOMETRY = BranchGeometryParams(min_branch_cells=3)
@@ -56,15 +66,30 @@ def test_block_groups_are_consecutive_runs_of_nearly_equal_voxels(shape, core, h
         assert voxels[p].sum() <= share + voxels.max() + 1e-9
 
 
+def _voxels_with_halo(shape, core, halo):
+    return np.array([math.prod(s.stop - s.start for s in with_halo(c, halo, shape))
+                     for c in core_blocks(shape, (core,) * 3)], dtype=float)
+
+
 def test_block_groups_give_the_thin_far_blocks_to_fuller_groups():
     # 1024 = 5 x 192 + 64: four groups of 54 consecutive blocks would differ by 40% in voxels
     shape, halo = (1024,) * 3, (56, 56, 56)
-    voxels = np.array([math.prod(s.stop - s.start for s in with_halo(c, halo, shape))
-                       for c in core_blocks(shape, (192,) * 3)], dtype=float)
+    voxels = _voxels_with_halo(shape, 192, halo)
     by_count = [voxels[54 * g:54 * (g + 1)].sum() for g in range(4)]
     assert max(by_count) / min(by_count) > 1.4
     by_voxels = [voxels[block_group(shape, 192, halo, g, 4)].sum() for g in range(4)]
     assert max(by_voxels) / min(by_voxels) < 1.03
+
+
+def test_cell_groups_balance_the_fitted_segmentation_cost():
+    # in the power law the exponent was fitted with, groups weighted by voxels alone differ by 6%
+    # (measured in a four-job run, with the earlier rounding of the shares: 611 s against 661-698 s)
+    shape, halo = (1024,) * 3, (56, 56, 56)
+    cost = _voxels_with_halo(shape, 192, halo) ** SEGMENTATION_COST_EXPONENT
+    by_voxels = [cost[block_group(shape, 192, halo, g, 4)].sum() for g in range(4)]
+    assert max(by_voxels) / min(by_voxels) > 1.05
+    by_cost = [cost[block_group(shape, 192, halo, g, 4, SEGMENTATION_COST_EXPONENT)].sum() for g in range(4)]
+    assert max(by_cost) / min(by_cost) < 1.02
 
 
 @given(st.lists(st.integers(0, 50), max_size=60), st.integers(1, 12))
@@ -73,8 +98,8 @@ def test_weighted_groups_are_consecutive_and_balanced(weights, groups):
     assert [i for p in parts for i in p.tolist()] == list(range(len(weights)))
     w = np.asarray(weights, dtype=float)
     share = w.sum() / groups
-    for p in parts:  # a group ends once its running total passes its share: over by < one item
-        assert w[p].sum() <= share + (w.max() if len(w) else 0) + 1e-9
+    for p in parts:  # an item goes where its midpoint falls: a group misses its share by < one item
+        assert abs(w[p].sum() - share) <= (w.max() if len(w) else 0) + 1e-9
 
 
 def test_group_arguments_are_checked():
@@ -95,6 +120,29 @@ def stack(toy_stack, tmp_path_factory):
     arr = create_zarr(path, toy_stack.image.shape, np.uint8, toy_stack.voxel_um, chunks=(16, 16, 16))
     arr[...] = toy_stack.image
     return read_stack(path)
+
+
+def test_block_plan_does_not_depend_on_the_threads(stack):
+    """The plan's slabs and sample blocks run on the job's threads; their random samples are drawn
+    in order, so gains and thresholds equal a one-thread plan's, and the gains equal the plain
+    slab-by-slab loop restated here."""
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = plan_blocks(stack, PARAMS.segment, core_voxels=16, sample_blocks=5)
+        gains_one = stack_gains(stack, slab=5, sample_per_slice=100, seed=3)
+        numba.set_num_threads(min(3, numba.config.NUMBA_NUM_THREADS))
+        many = plan_blocks(stack, PARAMS.segment, core_voxels=16, sample_blocks=5)
+        gains_many = stack_gains(stack, slab=5, sample_per_slice=100, seed=3)
+    finally:
+        numba.set_num_threads(before)
+    assert one.to_attrs() == many.to_attrs()
+    np.testing.assert_array_equal(gains_one, gains_many)
+    rng, image, med = np.random.default_rng(3), np.asarray(stack.data[...]), []
+    for z0 in range(0, stack.shape[0], 5):
+        block = image[z0:z0 + 5].reshape(len(image[z0:z0 + 5]), -1)
+        med.extend(np.median(block[:, rng.integers(0, block.shape[1], 100)], axis=1))
+    np.testing.assert_array_equal(gains_one, slice_gains(np.array(med)))
 
 
 def _one_process(stack, model, core, folder):

@@ -184,7 +184,8 @@ if SEM_FANS_OUT:
             log_path("sem_cells_plan"),
         benchmark:
             benchmark_path("sem_cells_plan")
-        threads: 1
+        # the slabs of the drift gains and the sample blocks of the thresholds on the job's threads
+        threads: 2
         resources:
             mem_mb=4000,
             runtime=30,

@@ -69,38 +69,53 @@ from tangle.sem.segment import SegmentParams, look_smooth_um
 from tangle.sem.stack_io import Stack
 from tangle.threads import map_in_threads
 
+#: A block's segmentation time grows as its voxel count (with halo) to this power: fitted to 24
+#: blocks of the 1024^3 synthetic stack timed one by one (3.8 to 25.7 s, 7.4 to 28.1 M voxels; rms
+#: residual 1.4 s against 1.6 s for a plain proportion). Weighting by voxels alone left the groups
+#: that hold the small blocks of the stack's far faces 7-9% short of work (group jobs of 611 s
+#: against 661-698 s in a four-job run), and one core idle at the end of the stage.
+SEGMENTATION_COST_EXPONENT = 1.2
 
-def block_group(shape, core_voxels: int, halo, group: int, n_groups: int) -> np.ndarray:
+
+def block_group(shape, core_voxels: int, halo, group: int, n_groups: int,
+                cost_exponent: float = 1.0) -> np.ndarray:
     """The blocks (in :func:`~tangle.sem.blocks.core_blocks` order) of group ``group`` of
     ``n_groups`` consecutive groups of nearly equal work: :func:`weighted_groups` of each block's
     voxels with a halo of ``halo`` voxels per axis (clipped to ``shape``; zeros for the cores
-    alone). Counting blocks instead would leave the groups that hold the thin blocks at the stack's
-    far faces short of work, and the other groups late."""
+    alone), raised to ``cost_exponent``. Counting blocks instead would leave the groups that hold
+    the thin blocks at the stack's far faces short of work, and the other groups late."""
     if not 0 <= group < n_groups:
         raise ValueError(f"group={group} must be in 0..{n_groups - 1} (n_groups={n_groups} >= 1)")
     cores = core_blocks(shape, (core_voxels,) * 3)
-    voxels = [math.prod(s.stop - s.start for s in with_halo(c, halo, shape)) for c in cores]
-    return weighted_groups(voxels, n_groups)[group]
+    voxels = np.array([math.prod(s.stop - s.start for s in with_halo(c, halo, shape)) for c in cores],
+                      dtype=np.float64)
+    return weighted_groups(voxels**cost_exponent, n_groups)[group]
+
+
+def cell_group_blocks(plan: BlockPlan, group: int, n_groups: int) -> np.ndarray:
+    """The blocks a cell group job segments: :func:`block_group` of the plan's blocks with their
+    halo, weighted by :data:`SEGMENTATION_COST_EXPONENT`."""
+    return block_group(plan.shape, plan.core_voxels, plan.halo, group, n_groups, SEGMENTATION_COST_EXPONENT)
 
 
 def weighted_groups(weights, n_groups: int) -> list[np.ndarray]:
     """Split items 0..n-1 (in order) into ``n_groups`` consecutive groups of nearly equal total
-    ``weights`` (cut where the running total passes each equal share); returns the index arrays."""
+    ``weights``: each item goes to the share its midpoint in the running total falls in, so a
+    group's total misses the equal share by at most one item's weight; returns the index arrays."""
     w = np.asarray(weights, dtype=np.float64)
     if n_groups < 1:
         raise ValueError(f"n_groups={n_groups} must be >= 1")
     if w.ndim != 1 or np.any(w < 0):
         raise ValueError("weights must be a 1-D array of non-negative numbers")
-    before = np.cumsum(w) - w
+    middle = np.cumsum(w) - w / 2
     total = float(w.sum())
     if total > 0:
-        group = np.minimum((before * n_groups / total).astype(np.int64), n_groups - 1)
+        group = np.minimum((middle * n_groups / total).astype(np.int64), n_groups - 1)
     else:  # no weight: equal counts
         group = np.arange(len(w)) * n_groups // max(len(w), 1)
     return [np.flatnonzero(group == g) for g in range(n_groups)]
 
 
-# ---- the plan -------------------------------------------------------------------------------------
 def save_plan(plan: BlockPlan, path, prov: dict | None = None) -> None:
     """Write the block plan as JSON (atomically)."""
     with io.atomic_path(path) as tmp:
@@ -124,7 +139,7 @@ def write_cell_group(stack: Stack, plan: BlockPlan, params: SegmentParams, group
     halo) and write the cells each owns into the Zarr group ``path`` (one array ``b<block>`` per
     block, its stack start as attribute); returns the number of cells. The group is marked complete
     last."""
-    blocks = block_group(plan.shape, plan.core_voxels, plan.halo, group, n_groups).tolist()
+    blocks = cell_group_blocks(plan, group, n_groups).tolist()
     root = zarr.open_group(str(path), mode="w")
     found = 0
     for block in track(list(blocks), desc=f"segmentation blocks of group {group}"):

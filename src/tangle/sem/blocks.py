@@ -27,6 +27,7 @@ from tangle.sem.appearance import Appearance, central_crop, resolve_appearance, 
 from tangle.sem.segment import (
     SegmentParams,
     cell_thresholds,
+    cell_thresholds_of_sample,
     check_foreground,
     check_voxel,
     label_cells,
@@ -35,8 +36,10 @@ from tangle.sem.segment import (
     oriented_smooth,
     slice_gains,
     uses_slice_gains,
+    voxel_sample,
 )
 from tangle.sem.stack_io import Stack
+from tangle.threads import map_in_threads
 
 SAMPLE_SIDE_VOXELS = 160
 
@@ -75,14 +78,20 @@ def with_halo(core, halo, shape):
 
 
 def stack_gains(stack: Stack, slab: int = 64, sample_per_slice: int = 200_000, seed: int = 0) -> np.ndarray:
-    """Drift gain of every z-slice from its median (a random pixel sample on large slices)."""
+    """Drift gain of every z-slice from its median (a random pixel sample on large slices); the
+    slabs of ``slab`` slices are read on the job's threads, their samples drawn in slab order, so
+    the gains do not depend on the thread count."""
     rng = np.random.default_rng(seed)
-    med = np.empty(stack.shape[0])
-    for z0 in range(0, stack.shape[0], slab):
+    starts = range(0, stack.shape[0], slab)
+    pixels = math.prod(stack.shape[1:])
+    picks = [rng.integers(0, pixels, sample_per_slice) if pixels > sample_per_slice else None for _ in starts]
+
+    def slab_medians(i: int) -> np.ndarray:
+        z0 = starts[i]
         block = np.asarray(stack.data[z0 : z0 + slab]).reshape(min(slab, stack.shape[0] - z0), -1)
-        if block.shape[1] > sample_per_slice:
-            block = block[:, rng.integers(0, block.shape[1], sample_per_slice)]
-        med[z0 : z0 + block.shape[0]] = np.median(block, axis=1)
+        return np.median(block if picks[i] is None else block[:, picks[i]], axis=1)
+
+    med = np.concatenate(list(map_in_threads(slab_medians, range(len(starts)))))
     return slice_gains(med)
 
 
@@ -116,20 +125,25 @@ def _sample_thresholds(stack: Stack, cores, halo, gains, look: Appearance, param
     """The resin | cell and cytoplasm | wall thresholds: medians over ``sample_blocks`` random
     blocks (with halo, oriented by ``look``) of the thresholds of each (blocks of resin only are
     skipped); the foreground share of the sampled blocks is checked against
-    ``params.max_foreground``."""
+    ``params.max_foreground``. The blocks are smoothed and thresholded on the job's threads, their
+    voxel samples drawn from ``rng`` in block order, so the thresholds do not depend on the thread
+    count."""
     voxel = check_voxel(stack.voxel_um)
-    lows, highs, shares = [], [], []
-    for k in rng.permutation(len(cores))[:sample_blocks]:
-        region = with_halo(cores[k], halo, stack.shape)
-        sigma = look_smooth_um(params.smooth_um, look, voxel)
-        smooth = oriented_smooth(stack.data[region], voxel, sigma, gains[region[0]], look)
+    sigma = look_smooth_um(params.smooth_um, look, voxel)
+    regions = [with_halo(cores[k], halo, stack.shape) for k in rng.permutation(len(cores))[:sample_blocks]]
+    smooths = list(map_in_threads(
+        lambda region: oriented_smooth(stack.data[region], voxel, sigma, gains[region[0]], look), regions))
+    drawn = [voxel_sample(smooth, params.threshold_sample, rng) for smooth in smooths]  # as one thread draws
+
+    def block_thresholds(k: int):
         try:
-            lo, hi = cell_thresholds(smooth, voxel, look, params.threshold_sample, rng)
+            lo, hi = cell_thresholds_of_sample(smooths[k], drawn[k], voxel, look)
         except ValueError:  # a block of resin only
-            continue
-        lows.append(lo)
-        highs.append(hi)
-        shares.append(float(np.mean(smooth > lo)))
+            return None
+        return lo, hi, float(np.mean(smooths[k] > lo))
+
+    found = [t for t in map_in_threads(block_thresholds, range(len(smooths))) if t is not None]
+    lows, highs, shares = ([t[i] for t in found] for i in range(3))
     if not lows:
         raise ValueError(f"stack {stack.source}: no sample block holds cells: the stack holds no cells")
     check_foreground(float(np.mean(shares)), params, look)

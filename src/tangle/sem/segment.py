@@ -156,25 +156,36 @@ def oriented_smooth(image: np.ndarray, voxel_um, smooth_um: float, gains, appear
     return smooth if appearance is None else orient(smooth, appearance)
 
 
-def thresholds(smooth: np.ndarray, voxel_um, sample: int, rng: np.random.Generator):
-    """Resin | cell threshold (Otsu on a random voxel sample) and cytoplasm | wall threshold: midway
-    between the cytoplasm level (median of voxels deeper than 1 um in the cells) and the wall level
-    (99th percentile of cell voxels)."""
+def voxel_sample(smooth: np.ndarray, sample: int, rng: np.random.Generator) -> np.ndarray:
+    """``sample`` voxels of ``smooth`` drawn at random (with replacement), or all of them when it
+    holds no more: the sample the resin | cell threshold is taken from."""
     flat = smooth.reshape(-1)
-    if flat.size > sample:
-        flat = flat[rng.integers(0, flat.size, sample)]
+    return flat[rng.integers(0, flat.size, sample)] if flat.size > sample else flat
+
+
+def thresholds(smooth: np.ndarray, voxel_um, flat: np.ndarray):
+    """Resin | cell threshold (Otsu on the voxel sample ``flat``) and cytoplasm | wall threshold:
+    midway between the cytoplasm level (median of voxels deeper than 1 um in the cells) and the
+    wall level (99th percentile of the sampled cell voxels)."""
+    low = _resin_threshold(flat)
+    cytoplasm = float(np.median(smooth[_deep_foreground(smooth, low, voxel_um)]))
+    wall = float(np.percentile(flat[flat > low], 99.0))
+    return low, 0.5 * (cytoplasm + wall)
+
+
+def _resin_threshold(flat: np.ndarray) -> float:
     if float(flat.max() - flat.min()) <= 0:
         raise ValueError("the stack has constant intensity: no cells to segment")
-    low = float(threshold_otsu(flat))
-    foreground = smooth > low
-    deep = ndimage.distance_transform_edt(foreground, sampling=check_voxel(voxel_um)) > 1.0
+    return float(threshold_otsu(flat))
+
+
+def _deep_foreground(smooth: np.ndarray, low: float, voxel_um) -> np.ndarray:
+    deep = ndimage.distance_transform_edt(smooth > low, sampling=check_voxel(voxel_um)) > 1.0
     if not deep.any():
         raise ValueError(
             "no foreground region thicker than 2 um: the stack holds no cells (or voxel_um is wrong)"
         )
-    cytoplasm = float(np.median(smooth[deep]))
-    wall = float(np.percentile(flat[flat > low], 99.0))
-    return low, 0.5 * (cytoplasm + wall)
+    return deep
 
 
 def segment_cells(image: np.ndarray, voxel_um, params: SegmentParams, seed: int = 0) -> Segmentation:
@@ -278,11 +289,18 @@ def check_cell_sizes(labels: np.ndarray, voxel_um, params: SegmentParams) -> Non
 
 
 def cell_thresholds(smooth: np.ndarray, voxel_um, appearance: Appearance, sample: int, rng):
-    """(low, high) of an oriented stack: :func:`thresholds` where walls are bright once oriented,
-    else :func:`interior_thresholds`."""
+    """(low, high) of an oriented stack from a :func:`voxel_sample` of ``sample`` voxels:
+    :func:`cell_thresholds_of_sample`."""
+    return cell_thresholds_of_sample(smooth, voxel_sample(smooth, sample, rng), voxel_um, appearance)
+
+
+def cell_thresholds_of_sample(smooth: np.ndarray, flat: np.ndarray, voxel_um, appearance: Appearance):
+    """(low, high) of an oriented stack given its voxel sample ``flat``: :func:`thresholds` where
+    walls are bright once oriented, else :func:`interior_thresholds`. A ValueError where the
+    sample is of one intensity or no foreground is thicker than 2 um."""
     if appearance.oriented_walls == "bright":
-        return thresholds(smooth, voxel_um, sample, rng)
-    return interior_thresholds(smooth, voxel_um, sample, rng)
+        return thresholds(smooth, voxel_um, flat)
+    return interior_thresholds(smooth, voxel_um, flat)
 
 
 def label_cells(
@@ -299,21 +317,11 @@ def label_cells(
     return labels
 
 
-def interior_thresholds(smooth: np.ndarray, voxel_um, sample: int, rng: np.random.Generator):
-    """Resin | cell threshold (Otsu on a random voxel sample) and the cytoplasm level (median of
-    the cell voxels deeper than 1 um) of an oriented stack without bright walls."""
-    flat = smooth.reshape(-1)
-    if flat.size > sample:
-        flat = flat[rng.integers(0, flat.size, sample)]
-    if float(flat.max() - flat.min()) <= 0:
-        raise ValueError("the stack has constant intensity: no cells to segment")
-    low = float(threshold_otsu(flat))
-    deep = ndimage.distance_transform_edt(smooth > low, sampling=check_voxel(voxel_um)) > 1.0
-    if not deep.any():
-        raise ValueError(
-            "no foreground region thicker than 2 um: the stack holds no cells (or voxel_um is wrong)"
-        )
-    return low, float(np.median(smooth[deep]))
+def interior_thresholds(smooth: np.ndarray, voxel_um, flat: np.ndarray):
+    """Resin | cell threshold (Otsu on the voxel sample ``flat``) and the cytoplasm level (median
+    of the cell voxels deeper than 1 um) of an oriented stack without bright walls."""
+    low = _resin_threshold(flat)
+    return low, float(np.median(smooth[_deep_foreground(smooth, low, voxel_um)]))
 
 
 def interior_cells(smooth: np.ndarray, voxel_um, low: float, params: SegmentParams) -> np.ndarray:

@@ -84,7 +84,7 @@ from tangle.sem import (
 )
 from tangle.sem.analysis import MIN_COORDINATED_BRANCHES, with_coordination
 from tangle.sem.block_jobs import (
-    block_group,
+    cell_group_blocks,
     chain_from_groups,
     labels_from_groups,
     load_chain,
@@ -453,7 +453,7 @@ def segment_input_group(cfg: SemConfig, stack: Stack, plan_path, group: int, pat
     (:func:`~tangle.sem.write_cell_group`) into the Zarr group ``path``; returns their number."""
     plan = load_plan(plan_path)
     found = write_cell_group(stack, plan, cfg.segment(), group, cfg.block_jobs, path)
-    blocks = block_group(plan.shape, plan.core_voxels, plan.halo, group, cfg.block_jobs)
+    blocks = cell_group_blocks(plan, group, cfg.block_jobs)
     span = f"blocks {blocks[0]} to {blocks[-1]}" if len(blocks) else "no blocks"
     log.info("group %d of %d: %d cells in %s", group, cfg.block_jobs, found, span)
     return found
