@@ -116,6 +116,7 @@ def weighted_groups(weights, n_groups: int) -> list[np.ndarray]:
     return [np.flatnonzero(group == g) for g in range(n_groups)]
 
 
+# ---- the plan -------------------------------------------------------------------------------------
 def save_plan(plan: BlockPlan, path, prov: dict | None = None) -> None:
     """Write the block plan as JSON (atomically)."""
     with io.atomic_path(path) as tmp:
