@@ -72,7 +72,7 @@ from tangle.threads import map_in_threads
 #: A block's segmentation time grows as its voxel count (with halo) to this power: fitted to 24
 #: blocks of the 1024^3 synthetic stack timed one by one (3.8 to 25.7 s, 7.4 to 28.1 M voxels; rms
 #: residual 1.4 s against 1.6 s for a plain proportion). Weighting by voxels alone left the groups
-#: that hold the small blocks of the stack's far faces 7-9% short of work (group jobs of 611 s
+#: that hold the small blocks of the stack's far faces 8-12% short of work (group jobs of 611 s
 #: against 661-698 s in a four-job run), and one core idle at the end of the stage.
 SEGMENTATION_COST_EXPONENT = 1.2
 
