@@ -145,6 +145,27 @@ def test_block_plan_does_not_depend_on_the_threads(stack):
     np.testing.assert_array_equal(gains_one, slice_gains(np.array(med)))
 
 
+def test_drift_gains_on_a_stack_drawn_with_numpy_do_not_depend_on_the_threads(tmp_path):
+    """Not our renderer's stack: noise whose slices drift in brightness; threaded slabs give the
+    one-thread gains, and the gains undo the drift (each slice's median brought to a common one)."""
+    rng = np.random.default_rng(11)
+    drift = np.linspace(0.7, 1.3, 23)[:, None, None]
+    image = np.clip(rng.normal(100, 20, (23, 40, 50)) * drift, 0, 255).astype(np.uint8)
+    arr = create_zarr(tmp_path / "drawn.zarr", image.shape, np.uint8, (0.25,) * 3, chunks=(8, 16, 16))
+    arr[...] = image
+    stack, before = read_stack(tmp_path / "drawn.zarr"), numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = stack_gains(stack, slab=4, sample_per_slice=500, seed=2)
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        many = stack_gains(stack, slab=4, sample_per_slice=500, seed=2)
+    finally:
+        numba.set_num_threads(before)
+    np.testing.assert_array_equal(one, many)
+    levelled = np.median(image.reshape(23, -1), axis=1) * one
+    assert levelled.std() / levelled.mean() < 0.03 < drift.std() / drift.mean()
+
+
 def _one_process(stack, model, core, folder):
     labels = create_zarr(folder / "labels.zarr", stack.shape, np.int32, stack.voxel_um, chunks=(16, 16, 16))
     _, record = find_cells(stack, labels, PARAMS.segment, in_memory=False, core_voxels=core)
