@@ -96,3 +96,24 @@ def test_boundary_of_degenerate_points_encloses_the_hull():
     signed = np.einsum("ij,ij->i", pts[f[:, 0]], np.cross(pts[f[:, 1]], pts[f[:, 2]])).sum() / 6
     assert signed == pytest.approx(27.0, rel=1e-12)
     assert alpha_shape_body(pts, np.inf, 0.25, 2).volume == pytest.approx(27.0, rel=1e-6)
+
+
+@pytest.mark.parametrize("alpha", [0.8, 1.5, 3.0, np.inf])
+def test_joggled_alpha_volume_matches_qhulls_merged_triangulation_on_lattice_vertices(alpha):
+    # marching-cubes vertices of a voxel mask lie on a half-voxel lattice: the degenerate input
+    # the joggle is for. Reference: Qhull's own triangulation of the unmoved points (merged facets)
+    from scipy.spatial import Delaunay
+    from skimage.measure import marching_cubes
+
+    from tangle.geometry.alpha import _circumradii
+
+    z, y, x = np.mgrid[:24, :24, :30]
+    mask = ((z - 11.5) ** 2 + (y - 11.5) ** 2 + (x - 9) ** 2 < 49) | ((z - 12) ** 2 + (y - 12) ** 2
+                                                                      + (x - 20) ** 2 < 30)
+    v = marching_cubes(np.pad(mask, 1).astype(np.float32), 0.5, spacing=(0.25, 0.25, 0.25))[0]
+    d = Delaunay(v)
+    p = v[d.simplices[_circumradii(v, d.simplices) <= alpha]]
+    reference = np.abs(np.linalg.det(p[:, 1:] - p[:, :1])).sum() / 6.0
+    shape = alpha_shape(v, alpha)
+    assert shape.volume == pytest.approx(reference, rel=1e-9)
+    assert np.array_equal(alpha_shape(v, alpha).delaunay.simplices, shape.delaunay.simplices)

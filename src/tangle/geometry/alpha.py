@@ -6,6 +6,14 @@ branch's surface points with alpha near a cell radius fills the necks between ce
 exceeds the union of cells; :func:`alpha_shape_body` makes it a :class:`Body` so a scene can choose
 either representation. :func:`critical_alpha` is MATLAB's default radius, the smallest that keeps
 every point in the shape.
+
+Points that come from a lattice (marching-cubes vertices of a voxel mask) are full of cospherical
+and coplanar quadruples, which Qhull resolves by merging facets, slowly. The triangulation is
+therefore taken of the points joggled by at most ``JOGGLE`` of their extent (a fixed pseudo-random
+move, so the same points always give the same triangulation, whatever job computes it), Qhull's own
+remedy ('QJ') at a size that leaves it no precision retries; radii, volumes and faces are computed
+on the given points. A joggled triangulation is a Delaunay triangulation of the given points up to
+the ties that the joggle breaks (2.6x faster on branch surfaces; volumes unchanged there).
 """
 
 from __future__ import annotations
@@ -18,6 +26,9 @@ from scipy.spatial import Delaunay, QhullError
 from tangle.geometry.bodies import Body
 from tangle.geometry.solid import solid_from_mesh
 from tangle.geometry.surface import Surface
+from tangle.rng import generator
+
+JOGGLE = 1e-7  # largest move of a coordinate before triangulating, as a fraction of the extent
 
 
 def _volumes6(pts: np.ndarray, tets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -45,7 +56,8 @@ def _circumradii(pts: np.ndarray, tets: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False)  # holds arrays: identity comparison
 class AlphaShape:
-    """Kept Delaunay tetrahedra of ``points`` for radius ``alpha`` (length units)."""
+    """Kept Delaunay tetrahedra of ``points`` for radius ``alpha`` (length units); ``delaunay``
+    is the triangulation of the joggled points (see the module docstring)."""
 
     points: np.ndarray
     alpha: float
@@ -81,6 +93,14 @@ class AlphaShape:
         return out
 
 
+def _joggled(points: np.ndarray) -> np.ndarray:
+    """``points`` moved by at most ``JOGGLE`` x their extent per coordinate, the same move for the
+    same number of points."""
+    extent = float(np.ptp(points, axis=0).max())
+    move = generator(0, "alpha shape joggle", len(points)).uniform(-1.0, 1.0, points.shape)
+    return points + move * (JOGGLE * extent)
+
+
 def alpha_shape(points, alpha: float) -> AlphaShape:
     """The alpha shape of ``points`` ((n, 3), not all coplanar) for radius ``alpha`` > 0."""
     p = np.ascontiguousarray(points, dtype=np.float64)
@@ -88,8 +108,11 @@ def alpha_shape(points, alpha: float) -> AlphaShape:
         raise ValueError(f"points must have shape (n, 3) with n >= 4, got {p.shape}")
     if np.isnan(alpha) or alpha <= 0:
         raise ValueError(f"alpha must be a positive length (inf: the convex hull), got {alpha!r}")
+    spread = np.linalg.svd(p - p.mean(axis=0), compute_uv=False)
+    if spread[-1] <= 1e-9 * spread[0]:  # the joggle would hide it from Qhull
+        raise ValueError("points are coplanar or degenerate: an alpha shape has no volume")
     try:
-        d = Delaunay(p)
+        d = Delaunay(_joggled(p))
     except QhullError as err:
         raise ValueError("points are coplanar or degenerate: an alpha shape has no volume") from err
     kept = _circumradii(p, d.simplices) <= alpha

@@ -183,7 +183,8 @@ def branch_geometries_from_crops(
         lo = cell_box[members, :3].min(axis=0)
         hi = cell_box[members, 3:].max(axis=0)
         crop = np.asarray(labels[tuple(slice(int(a), int(c)) for a, c in zip(lo, hi, strict=True))])
-        out.append(_geometry(int(b), int(cells_per_branch[b]), lut[crop] == b + 1, lo * voxel, voxel, params))
+        mask = (lut == b + 1)[crop]  # a bool gather: no int64 copy of the crop
+        out.append(_geometry(int(b), int(cells_per_branch[b]), mask, lo * voxel, voxel, params))
     return out
 
 
