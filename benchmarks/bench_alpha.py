@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 from scipy import ndimage
 from scipy.spatial import Delaunay
+from timing import time_best
 
 from tangle.geometry import alpha as alpha_module
 from tangle.sem import BranchGeometryParams, SyntheticParams, generate, surface
@@ -48,13 +49,8 @@ def truth_branches(side_um: float):
     return out, voxel
 
 
-def best_cpu(fn, repeats: int = 3) -> tuple[float, object]:
-    best, result = np.inf, None
-    for _ in range(repeats):
-        t = time.process_time()
-        result = fn()
-        best = min(best, time.process_time() - t)
-    return best, result
+def best_cpu(fn) -> tuple[float, object]:
+    return time_best(fn, 3, time.process_time)
 
 
 def merged_volume(points: np.ndarray, alpha: float) -> float:

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 from scipy import ndimage
+from timing import time_best
 
 from tangle.images.colour import ColourParams, classify, colour_fractions
 from tangle.images.fields import ColourFieldParams, ColourScenario, colour_field
@@ -66,15 +67,6 @@ def speed_field():
     specs = _object_specs(scenario, objects_rng)
     diameters = [_lognormal(objects_rng, 40.0, 12.0, len(c)) for _, _, c in specs]
     return colour_field(scenario, params, SEED, 0, specs, diameters)
-
-
-def time_best(fn, repeats=3):
-    best, out = np.inf, None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
 
 
 def ndimage_route(labels, green, red, g_level, r_level, pixel_um):

@@ -1,0 +1,18 @@
+"""Timing shared by the benchmark scripts."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+
+def time_best(fn, repeats: int = 3, clock=time.perf_counter) -> tuple[float, object]:
+    """The shortest of ``repeats`` timings of ``fn()`` by ``clock`` (wall time by default;
+    ``time.process_time`` for CPU time), and the last call's result."""
+    best, out = np.inf, None
+    for _ in range(repeats):
+        t0 = clock()
+        out = fn()
+        best = min(best, clock() - t0)
+    return best, out
