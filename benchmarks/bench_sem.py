@@ -22,6 +22,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from timing import load_average
 
 from tangle.sem import (
     BranchGeometryParams,
@@ -312,10 +313,6 @@ QUICK_BEGIN, QUICK_END = "<!-- quick run: written by bench_sem.py --quick -->", 
 JOBS_SECTION = ("<!-- group jobs: written by bench_sem_jobs.py -->", "<!-- end of group jobs -->")
 
 
-def load() -> str:
-    return ", ".join(f"{x:.2f}" for x in os.getloadavg())
-
-
 def kept_sections() -> str:
     """The sections of the results file that other benchmarks write (between their markers), which
     a full run keeps."""
@@ -346,7 +343,7 @@ def write_quick(lines: list[str]) -> str:
 
 
 def quick(core: int) -> None:
-    start = load()
+    start = load_average()
     t0 = time.perf_counter()
     lines = ["## Quick run\n", f"Machine: {os.cpu_count()} cores (load below), one thread "
              "(NUMBA_NUM_THREADS=1 recommended); numba kernels compiled before timing.\n"]
@@ -357,7 +354,7 @@ def quick(core: int) -> None:
     stack = bench_stages(lines, 0.5, model)
     bench_two_stages(lines, stack, model, core)
     lines.append(f"\nquick run {(time.perf_counter() - t0) / 60:.1f} min; load average (1, 5, 15 min) "
-                 f"at start {start}, at end {load()}\n")
+                 f"at start {start}, at end {load_average()}\n")
     print(write_quick(lines))
 
 
@@ -373,7 +370,7 @@ def main():
     if args.quick:
         quick(min(args.core, 48))
         return
-    start = load()
+    start = load_average()
     lines = [
         "# SEM pipeline benchmark\n",
         "Machine: 2 cores, one thread (NUMBA_NUM_THREADS=1, OMP_NUM_THREADS=1); numba kernels "
@@ -404,7 +401,7 @@ def main():
     write()
     if args.big:
         bench_big(lines, args.big, tile, args.core)
-    lines.append(f"\nload average at the end: {load()}\n")
+    lines.append(f"\nload average at the end: {load_average()}\n")
     print(write())
 
 

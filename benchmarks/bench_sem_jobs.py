@@ -30,6 +30,7 @@ from pathlib import Path
 
 import pandas as pd
 from bench_sem import JOBS_SECTION, replace_section
+from timing import load_average
 
 from tangle.sem.block_jobs import load_plan
 from tangle.sem.job_plan import MEASURED, MergeMemory, StageCosts, plan_stages, projection_table
@@ -44,10 +45,6 @@ STACK_FILES = ("sem/synthetic", "sem/bond_model.pkl", "benchmarks/sem_synthetic_
 TABLES = ("sem/cells.csv", "sem/cell_branches.csv", "sem/bonds.csv", "sem/branches.csv",
           "sem/penetrations.csv",
           "figures/fig2/panel_f_coordination.csv", "sem/labels.tif")
-
-
-def load() -> str:
-    return ", ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
 def settle(below: float = 0.5, longest_s: float = 300.0) -> None:
@@ -211,11 +208,11 @@ def main():
             share_stack(args.stack_from or scratch / "run0", work)
         snakemake(work, "sem_calibrate", 2)  # the stack and the bond model (first run), untimed
         settle()
-        before, start = load(), time.time()
+        before, start = load_average(), time.time()
         wall = snakemake(work, "sem_branches", cores)
-        runs[name] = {"work": work, "wall": wall, "cores": cores, "load": (before, load()),
+        runs[name] = {"work": work, "wall": wall, "cores": cores, "load": (before, load_average()),
                       "jobs": job_table(work, start)}
-        print(f"{name}: {wall:.1f} s (load {before} -> {load()})", flush=True)
+        print(f"{name}: {wall:.1f} s (load {before} -> {load_average()})", flush=True)
     ref = next(iter(runs.values()))
     fan = max(runs.values(), key=lambda r: len(r["jobs"]))  # the costs come from the most jobs
     lines = [f"# The blockwise SEM chain as group jobs: {args.side_voxels}^3 voxels of {args.voxel_um} um",

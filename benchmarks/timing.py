@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import time
 
 import numpy as np
@@ -16,3 +17,8 @@ def time_best(fn, repeats: int = 3, clock=time.perf_counter) -> tuple[float, obj
         out = fn()
         best = min(best, clock() - t0)
     return best, out
+
+
+def load_average() -> str:
+    """The 1-, 5- and 15-minute load averages, for a benchmark's 'load before/after' line."""
+    return ", ".join(f"{x:.2f}" for x in os.getloadavg())

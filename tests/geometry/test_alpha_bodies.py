@@ -108,8 +108,9 @@ def test_joggled_alpha_volume_matches_qhulls_merged_triangulation_on_lattice_ver
     from tangle.geometry.alpha import _circumradii
 
     z, y, x = np.mgrid[:24, :24, :30]
-    mask = ((z - 11.5) ** 2 + (y - 11.5) ** 2 + (x - 9) ** 2 < 49) | ((z - 12) ** 2 + (y - 12) ** 2
-                                                                      + (x - 20) ** 2 < 30)
+    left_ball = (z - 11.5) ** 2 + (y - 11.5) ** 2 + (x - 9) ** 2 < 49
+    right_ball = (z - 12) ** 2 + (y - 12) ** 2 + (x - 20) ** 2 < 30
+    mask = left_ball | right_ball
     v = marching_cubes(np.pad(mask, 1).astype(np.float32), 0.5, spacing=(0.25, 0.25, 0.25))[0]
     d = Delaunay(v)
     p = v[d.simplices[_circumradii(v, d.simplices) <= alpha]]
