@@ -13,7 +13,8 @@ therefore taken of the points joggled by at most ``JOGGLE`` of their extent (a f
 move, so the same points always give the same triangulation, whatever job computes it), Qhull's own
 remedy ('QJ') at a size that leaves it no precision retries; radii, volumes and faces are computed
 on the given points. A joggled triangulation is a Delaunay triangulation of the given points up to
-the ties that the joggle breaks (2.6x faster on branch surfaces; volumes unchanged there).
+the ties that the joggle breaks (alpha volumes 2.1-2.6x faster on branch surfaces,
+Qhull's 'QJ' 1.2-1.4x; volumes unchanged there).
 """
 
 from __future__ import annotations
